@@ -341,6 +341,24 @@ impl Solver {
         passes::wall_force(&self.model, &self.nl, &self.cuts, &self.sound_speed, select)
     }
 
+    /// The pairs (i, j), i < j, within the kernel support that interact as intact
+    /// material: not cut by a fissure and not broken by ξ (for checks and tests).
+    pub fn intact_pairs(&self) -> Vec<(usize, usize)> {
+        let p = &self.model.particles;
+        let support2 = self.model.kernel.support().powi(2);
+        let mut pairs = Vec::new();
+        for i in 0..p.len() {
+            for k in self.nl.offsets[i]..self.nl.offsets[i + 1] {
+                let j = self.nl.indices[k] as usize;
+                let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
+                if i < j && r2 < support2 && passes::pair_is_intact(&self.model, &self.cuts, k, i, j) {
+                    pairs.push((i, j));
+                }
+            }
+        }
+        pairs
+    }
+
     /// Displacement of a monitor since the start.
     pub fn monitor_displacement(&self, k: usize) -> [f64; 2] {
         let i = self.model.monitors[k].particle;

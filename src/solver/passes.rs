@@ -65,6 +65,11 @@ fn pair_mode(model: &Model, cuts: &[bool], k: usize, i: usize, j: usize) -> Pair
     }
 }
 
+/// Whether the `k`-th stored pair (i, j) interacts as intact material.
+pub fn pair_is_intact(model: &Model, cuts: &[bool], k: usize, i: usize, j: usize) -> bool {
+    pair_mode(model, cuts, k, i, j) == PairMode::Full
+}
+
 /// A fixed (no-slip) wall particle: it integrates its own stress from its velocity
 /// gradient like the solid (elastically), so that a sliding solid row strains the wall
 /// and is held back by the resulting stress gradient. (Extrapolating the solid's stress
