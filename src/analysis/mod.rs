@@ -2,6 +2,8 @@
 //! the text, CSV and JSON forms that `expand` and `summarize` print.
 
 pub mod export;
+pub mod plots;
+pub mod run_pictures;
 pub mod summary;
 
 pub use export::Format;

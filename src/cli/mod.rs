@@ -90,3 +90,19 @@ pub fn init_threads(threads: usize) -> anyhow::Result<()> {
         .build_global()
         .map_err(|e| anyhow::anyhow!("could not start {threads} threads: {e}"))
 }
+
+/// Writes a single run's pictures (analysis::run_pictures); a picture that cannot be
+/// drawn is a warning, never a lost run.
+pub fn write_pictures(
+    out: &std::path::Path,
+    study: &crate::study::schema::Study,
+    result: &crate::run::RunResult,
+) -> Vec<String> {
+    match crate::analysis::run_pictures::write(out, study, result) {
+        Ok(names) => names,
+        Err(e) => {
+            eprintln!("warning: pictures not written: {e:#}");
+            Vec::new()
+        }
+    }
+}

@@ -96,16 +96,17 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
     let meta = row::metadata(&stored.loaded);
     let row_path = out.join("run.parquet");
     write_parquet(&row_path, &rec.row, &meta)?;
-    let mut wrote = vec!["run.parquet"];
+    let mut wrote = vec!["run.parquet".to_string()];
     if let Some(h) = rec.history.as_ref().filter(|h| !h.columns.is_empty()) {
         write_parquet(&out.join("history.parquet"), h, &meta)?;
-        wrote.push("history.parquet");
+        wrote.push("history.parquet".into());
     }
     if let Ok(result) = &outcome {
         let particles = crate::run::tables::particles(&result.solver)?;
         write_parquet(&out.join("particles.parquet"), &particles, &meta)?;
         write_json_atomic(&out.join("summary.json"), &result.summary(&spec.study))?;
-        wrote.extend(["particles.parquet", "summary.json"]);
+        wrote.extend(["particles.parquet".to_string(), "summary.json".into()]);
+        wrote.extend(super::write_pictures(&out, &spec.study, result));
     }
     println!("run {i}: {}; wrote {}/{{{}}}", rec.status, out.display(), wrote.join(", "));
     // Compare what the files hold, so both rows went through the same writer.

@@ -64,9 +64,12 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     parquet_io::write_parquet(&out.join("particles.parquet"), &crate::run::tables::particles(&result.solver)?, &meta)?;
     parquet_io::write_parquet(&out.join("history.parquet"), &crate::run::tables::run_history(&result)?, &meta)?;
     atomic::write_json_atomic(&out.join("summary.json"), &summary)?;
+    let pictures = super::write_pictures(&out, &spec.study, &result);
     if !args.quiet {
         println!("{}", serde_json::to_string_pretty(&summary)?);
-        println!("wrote {}/{{summary.json, particles.parquet, history.parquet}}", out.display());
+        let mut wrote = vec!["summary.json".to_string(), "particles.parquet".into(), "history.parquet".into()];
+        wrote.extend(pictures);
+        println!("wrote {}/{{{}}}", out.display(), wrote.join(", "));
     }
     Ok(if matches!(result.status(), "ok" | "no_failure") { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }

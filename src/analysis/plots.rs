@@ -1,0 +1,242 @@
+//! PNG pictures: line charts (stress–strain curves, crest displacement per level,
+//! crack histories) and particle maps (damage fields).
+//!
+//! Drawn with `plotters` (bitmap backend): a maintained, pure-Rust plotting crate, so a
+//! picture needs no Python or system libraries. Text uses the DejaVu Sans font shipped
+//! in `assets/` (its licence beside it) through plotters' `ab_glyph` renderer, so the
+//! pictures look the same on every machine, with or without system fonts.
+
+use anyhow::{Context, anyhow};
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+const FONT: &str = "sans-serif";
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is compiled in and known to parse (the tests draw with it).
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
+    });
+}
+
+/// One line of a chart.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub color: RGBColor,
+    /// Marks each point as well as joining them.
+    pub markers: bool,
+}
+
+/// The palette of the series, in order.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(90, 90, 90),
+];
+
+/// A chart's text.
+#[derive(Debug, Clone, Copy)]
+pub struct Labels<'a> {
+    pub title: &'a str,
+    pub x: &'a str,
+    pub y: &'a str,
+}
+
+fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
+    (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+/// Draws into a hidden temporary PNG beside `path`, then renames it over `path`, so a
+/// picture is never seen half-written (plotters picks the format from the extension,
+/// hence the `.png` ending of the temporary name).
+fn atomically(path: &Path, draw: impl FnOnce(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("picture.png");
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp.png", std::process::id()));
+    let drawn = draw(&tmp);
+    if drawn.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+        return drawn;
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+}
+
+fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> anyhow::Error + '_ {
+    move |e| anyhow!("drawing {}: {e}", path.display())
+}
+
+/// Writes a line chart of `series` to `path` (PNG, 900 × 600).
+pub fn line_chart(path: &Path, labels: Labels, series: &[Series]) -> anyhow::Result<()> {
+    atomically(path, |tmp| draw_line_chart(tmp, labels, series))
+}
+
+fn draw_line_chart(path: &Path, labels: Labels, series: &[Series]) -> anyhow::Result<()> {
+    register_font();
+    let err = draw_err(path);
+    let (x0, x1) = padded_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let (y0, y1) = padded_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    {
+        let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(&err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(labels.title, (FONT, 22))
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(&err)?;
+        chart
+            .configure_mesh()
+            .x_desc(labels.x)
+            .y_desc(labels.y)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(&err)?;
+        for s in series {
+            let color = s.color;
+            chart
+                .draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(2)))
+                .map_err(&err)?
+                .label(s.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            if s.markers {
+                chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(&err)?;
+            }
+        }
+        if series.iter().any(|s| !s.label.is_empty()) {
+            chart
+                .configure_series_labels()
+                .label_font((FONT, 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(&err)?;
+        }
+        root.present().map_err(&err)?;
+    }
+    Ok(())
+}
+
+/// A particle map: a dot per particle at (x, y) in the colour of its class, the
+/// geometry drawn to scale; `legend` names the classes.
+pub struct ParticleMap<'a> {
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    /// Index into `legend` per particle.
+    pub class: &'a [usize],
+    pub legend: &'a [(&'a str, RGBColor)],
+    /// Particle spacing (sets the dot size).
+    pub spacing: f64,
+}
+
+/// Writes a particle map to `path` (PNG, about 900 pixels on its longer side).
+pub fn particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Result<()> {
+    atomically(path, |tmp| draw_particle_map(tmp, title, map))
+}
+
+fn draw_particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Result<()> {
+    register_font();
+    let err = draw_err(path);
+    let (x0, x1) = padded_range(map.x.iter().copied());
+    let (y0, y1) = padded_range(map.y.iter().copied());
+    let plot_px = 820.0;
+    let scale = plot_px / (x1 - x0).max(y1 - y0);
+    let (w, h) = (((x1 - x0) * scale) as u32 + 110, ((y1 - y0) * scale) as u32 + 130);
+    let radius = ((0.5 * map.spacing * scale).ceil() as i32).max(1);
+    {
+        let root = BitMapBackend::new(path, (w.max(420), h)).into_drawing_area();
+        root.fill(&WHITE).map_err(&err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, (FONT, 20))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(&err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .label_style((FONT, 13))
+            .draw()
+            .map_err(&err)?;
+        for (k, &(name, color)) in map.legend.iter().enumerate() {
+            let count = map.class.iter().filter(|&&c| c == k).count();
+            let dots = (0..map.x.len())
+                .filter(|&i| map.class[i] == k)
+                .map(|i| Circle::new((map.x[i], map.y[i]), radius, color.filled()));
+            chart
+                .draw_series(dots)
+                .map_err(&err)?
+                .label(format!("{name} ({count})"))
+                .legend(move |(x, y)| Circle::new((x + 8, y), 5, color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(&err)?;
+        root.present().map_err(&err)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// PNG files start with this signature.
+    const PNG: [u8; 8] = [0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
+
+    #[test]
+    fn line_chart_writes_a_png() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("curve.png");
+        let points: Vec<(f64, f64)> = (0..50).map(|k| (k as f64 * 1e-4, (k as f64).sin() * 1e6)).collect();
+        let s = Series { label: "σ".into(), points, color: PALETTE[0], markers: true };
+        line_chart(&path, Labels { title: "t", x: "strain", y: "stress (Pa)" }, &[s]).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(bytes[..8], PNG);
+        // Nothing else is left in the folder (the temporary file was renamed).
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn particle_map_writes_a_png_with_the_body_to_scale() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("damage.png");
+        let (mut x, mut y, mut class) = (vec![], vec![], vec![]);
+        for i in 0..20 {
+            for j in 0..40 {
+                x.push(i as f64 * 0.0025);
+                y.push(j as f64 * 0.0025);
+                class.push(usize::from(i == j / 2));
+            }
+        }
+        let legend = [("intact", RGBColor(200, 200, 200)), ("shear", RGBColor(214, 39, 40))];
+        let map = ParticleMap { x: &x, y: &y, class: &class, legend: &legend, spacing: 0.0025 };
+        particle_map(&path, "damage", &map).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(bytes[..8], PNG);
+    }
+}

@@ -1,0 +1,136 @@
+//! The pictures of one run, chosen by what the run is:
+//!
+//! | file | when | what |
+//! | --- | --- | --- |
+//! | `curve.png` | specimen | axial stress (MPa) against axial strain (%) |
+//! | `damage.png` | anything that can break or yield | final particles by state (intact, tensile, shear, fissure; plastic for Mohr–Coulomb) |
+//! | `levels.png` | stability analysis | monitor displacement at the end of each level against the factor, stable and failed levels apart |
+//! | `cracks.png` | brittle or fissured runs with a history | tensile and shear crack counts over the run |
+//! | `monitors.png` | dynamic runs (plate) | monitor displacement over time |
+
+use super::plots::{self, Labels, PALETTE, ParticleMap, Series};
+use crate::physics::plasticity::DruckerPrager;
+use crate::run::RunResult;
+use crate::solver::constitutive::Constitutive;
+use crate::sph::{Kind, State};
+use crate::study::schema::{Scene, Study};
+use plotters::style::RGBColor;
+use std::path::Path;
+
+const INTACT: RGBColor = RGBColor(200, 200, 200);
+const TENSILE: RGBColor = RGBColor(31, 119, 180);
+const SHEAR: RGBColor = RGBColor(214, 39, 40);
+const FISSURE: RGBColor = RGBColor(20, 20, 20);
+
+/// Writes the run's pictures into `out`; returns the file names written.
+pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<String>> {
+    let mut wrote = Vec::new();
+    if let (Scene::Specimen(_), Some(e), Some(s)) =
+        (&study.scene, r.history.column("axial_strain"), r.history.column("axial_stress"))
+    {
+        let points = e.iter().zip(s).map(|(&e, &s)| (100.0 * e, 1e-6 * s)).collect();
+        let series = Series { label: String::new(), points, color: PALETTE[0], markers: false };
+        let title = format!("{}: axial stress against strain", study.name);
+        plots::line_chart(
+            &out.join("curve.png"),
+            Labels { title: &title, x: "axial strain (%)", y: "axial stress (MPa)" },
+            &[series],
+        )?;
+        wrote.push("curve.png".to_string());
+    }
+    let model = &r.solver.model;
+    if model.fracture.is_some() || model.constitutive != Constitutive::Elastic {
+        damage(&out.join("damage.png"), study, r)?;
+        wrote.push("damage.png".to_string());
+    }
+    if let Some(st) = &r.stability {
+        let name = model.monitors.first().map(|m| m.name.as_str()).unwrap_or("monitor");
+        let disp = |k: usize| (st.levels[k].monitor_dx.first(), st.levels[k].monitor_dy.first());
+        let point = |k: usize| match disp(k) {
+            (Some(dx), Some(dy)) => Some((st.levels[k].factor, (dx * dx + dy * dy).sqrt())),
+            _ => None,
+        };
+        let pick = |stable: bool| -> Vec<(f64, f64)> {
+            let mut v: Vec<_> =
+                (0..st.levels.len()).filter(|&k| st.levels[k].stable == stable).filter_map(point).collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            v
+        };
+        let series = [
+            Series { label: "stable".into(), points: pick(true), color: PALETTE[2], markers: true },
+            Series { label: "failed".into(), points: pick(false), color: PALETTE[1], markers: true },
+        ];
+        let title = match st.sf {
+            Some(sf) => format!("{}: SF = {sf:.3} ({})", study.name, st.status),
+            None => format!("{}: {}", study.name, st.status),
+        };
+        let y = format!("{name} displacement at the level's end (m)");
+        plots::line_chart(&out.join("levels.png"), Labels { title: &title, x: "factor", y: &y }, &series)?;
+        wrote.push("levels.png".to_string());
+    }
+    let crack_columns =
+        (r.history.column("time"), r.history.column("cracks_tensile"), r.history.column("cracks_shear"));
+    if let (true, Some(t), Some(ct), Some(cs)) =
+        (model.fracture.is_some() && r.stability.is_none(), crack_columns.0, crack_columns.1, crack_columns.2)
+    {
+        {
+            let line = |c: &[f64], label: &str, color| Series {
+                label: label.into(),
+                points: t.iter().zip(c).map(|(&t, &c)| (t, c)).collect(),
+                color,
+                markers: false,
+            };
+            let series = [line(ct, "tensile", TENSILE), line(cs, "shear", SHEAR)];
+            let title = format!("{}: crack counts", study.name);
+            plots::line_chart(&out.join("cracks.png"), Labels { title: &title, x: "time (s)", y: "cracks" }, &series)?;
+            wrote.push("cracks.png".to_string());
+        }
+    }
+    if let (Scene::Plate(_), Some(t)) = (&study.scene, r.history.column("time")) {
+        let mut series = Vec::new();
+        for (k, m) in model.monitors.iter().enumerate() {
+            if let Some(dy) = r.history.column(&format!("{}_dy", m.name)) {
+                let points = t.iter().zip(dy).map(|(&t, &d)| (t, d)).collect();
+                series.push(Series { label: format!("{} dy", m.name), points, color: PALETTE[k % 6], markers: false });
+            }
+        }
+        let title = format!("{}: monitor displacement", study.name);
+        plots::line_chart(&out.join("monitors.png"), Labels { title: &title, x: "time (s)", y: "dy (m)" }, &series)?;
+        wrote.push("monitors.png".to_string());
+    }
+    Ok(wrote)
+}
+
+/// The damage field: solid particles by state; wall particles are left out.
+fn damage(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<()> {
+    let p = &r.solver.model.particles;
+    let plastic_label = r.solver.model.constitutive == Constitutive::MohrCoulomb;
+    let solids: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
+    let x: Vec<f64> = solids.iter().map(|&i| p.x[i]).collect();
+    let y: Vec<f64> = solids.iter().map(|&i| p.y[i]).collect();
+    let model = &r.solver.model;
+    // A Mohr–Coulomb particle on its (reduced) yield surface is shown as "plastic".
+    let at_yield = |i: usize| {
+        let (c, phi, psi, st) = crate::solver::constitutive::reduced(p, i, model.strength_factor);
+        let dp = DruckerPrager::matched(c, phi, psi, st);
+        dp.yield_value([p.p[i], p.txx[i], p.tyy[i], p.txy[i]]) > -1e-3 * dp.k_c.max(1e-12)
+    };
+    let class: Vec<usize> = solids
+        .iter()
+        .map(|&i| match p.state[i] {
+            State::Intact if plastic_label && at_yield(i) => 2,
+            State::Intact => 0,
+            State::Tensile => 1,
+            State::Shear => 2,
+            State::Fissure => 3,
+        })
+        .collect();
+    let legend = [
+        ("intact", INTACT),
+        ("tensile crack", TENSILE),
+        (if plastic_label { "plastic" } else { "shear crack" }, SHEAR),
+        ("fissure", FISSURE),
+    ];
+    let title = format!("{}: final state", study.name);
+    plots::particle_map(path, &title, &ParticleMap { x: &x, y: &y, class: &class, legend: &legend, spacing: model.dx })
+}
