@@ -20,6 +20,11 @@ pub struct BenchArgs {
     /// pysph`) on the same spacing, time step and steps, and print the speed ratio.
     #[arg(long)]
     pub pysph: bool,
+    /// Also time the compression specimen (same particle count) as elastic, brittle,
+    /// and brittle with Weibull heterogeneity and fissures: the per-step cost of the
+    /// fracture model against the elastic one.
+    #[arg(long)]
+    pub specimen: bool,
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
@@ -32,6 +37,9 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
             / ours["seconds_per_step"].as_f64().unwrap_or(f64::NAN);
         report["pysph"] = peer;
         report["speedup_per_step"] = json!(ratio);
+    }
+    if args.specimen {
+        report["specimen"] = crate::run::bench::specimen(args.particles, args.steps)?;
     }
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(ExitCode::SUCCESS)

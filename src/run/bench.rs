@@ -74,3 +74,57 @@ pub fn plate(particles: usize, steps: u64) -> anyhow::Result<Value> {
         "pair_interactions_per_second": pair_visits as f64 / secs,
     }))
 }
+
+/// The compression specimen of `studies/validation/ucs_homogeneous.yaml` at about
+/// `particles` solid particles, timed per step in three forms: elastic, brittle (the
+/// fracture checks and ξ coupling), and brittle with Weibull heterogeneity and random
+/// fissures. The steps are timed from the start, so the brittle forms pay for their
+/// checks but break few particles; the cost of each form is what the scene asks for.
+pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
+    const STUDY: &str = include_str!("../../studies/validation/ucs_homogeneous.yaml");
+    let spacing = (0.05 * 0.1 / particles as f64).sqrt();
+    let base = vec![format!("scene.spacing={spacing}")];
+    let variants: [(&str, &[&str]); 3] = [
+        ("elastic", &["material.model=elastic", "fracture=null"]),
+        ("brittle", &[]),
+        (
+            "brittle_weibull_fissures",
+            &[
+                "heterogeneity={weibull_m: 10, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean}",
+                "fissures={count: 8, length: 0.02, dip: {uniform: {min: 20, max: 70}}}",
+            ],
+        ),
+    ];
+    let mut out = serde_json::Map::new();
+    for (name, sets) in variants {
+        let mut all = base.clone();
+        all.extend(sets.iter().map(|s| s.to_string()));
+        let loaded = crate::study::load_study_str(STUDY, "bench-specimen.yaml", &all)?;
+        let spec = crate::study::expand(&loaded)?.remove(0);
+        let scene = crate::scene::build(&spec.study, spec.seed)?;
+        let mut solver = Solver::new(scene.model);
+        solver.end_relaxation();
+        solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
+        let started = Instant::now();
+        for _ in 0..steps {
+            solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
+        }
+        let secs = started.elapsed().as_secs_f64();
+        let n = solver.model.particles.len();
+        out.insert(
+            name.into(),
+            json!({
+                "particles": n,
+                "steps": steps,
+                "seconds_per_step": secs / steps as f64,
+                "ns_per_particle_step": secs * 1e9 / (steps as f64 * n as f64),
+                "active_effects": solver.effects.names(&solver.model),
+            }),
+        );
+    }
+    let per = |k: &str| out[k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN);
+    let (elastic, brittle, full) = (per("elastic"), per("brittle"), per("brittle_weibull_fissures"));
+    out.insert("brittle_over_elastic".into(), json!(brittle / elastic));
+    out.insert("full_over_elastic".into(), json!(full / elastic));
+    Ok(Value::Object(out))
+}
