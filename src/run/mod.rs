@@ -121,8 +121,16 @@ pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
         }
         (None, _) if matches!(study.scene, Scene::Specimen(_)) => {
             let Scene::Specimen(sp) = &study.scene else { unreachable!() };
-            relax::run_until(&mut solver, sp.max_strain / sp.strain_rate, study.run.max_steps, every, |s| {
-                relax::record(s, &mut history, &figures::row(study, s))
+            let mut peak = 0.0f64;
+            relax::run_until_while(&mut solver, sp.max_strain / sp.strain_rate, study.run.max_steps, every, |s| {
+                let row = figures::row(study, s);
+                relax::record(s, &mut history, &row);
+                let get = |name: &str| row.iter().find(|(n, _)| *n == name).map_or(0.0, |r| r.1);
+                let stress = get("axial_stress");
+                peak = peak.max(stress);
+                // Only a broken specimen has failed: early load oscillations do not count.
+                let broken = get("cracks_tensile") + get("cracks_shear") > 0.0;
+                !(sp.stop_below > 0.0 && broken && stress < sp.stop_below * peak)
             })
         }
         (None, Until::Equilibrium) => {

@@ -116,8 +116,24 @@ pub fn run_until(
     output_every: u64,
     mut on_output: impl FnMut(&Solver),
 ) -> RunOutcome {
+    run_until_while(solver, end_time, max_steps, output_every, |s| {
+        on_output(s);
+        true
+    })
+}
+
+/// Like [`run_until`], but `on_output` may end the run early (`false`), which is `Ok`.
+pub fn run_until_while(
+    solver: &mut Solver,
+    end_time: f64,
+    max_steps: u64,
+    output_every: u64,
+    mut on_output: impl FnMut(&Solver) -> bool,
+) -> RunOutcome {
     solver.end_relaxation();
-    on_output(solver);
+    if !on_output(solver) {
+        return RunOutcome::Ok;
+    }
     let mut k = 0;
     while solver.time < end_time {
         if k >= max_steps {
@@ -132,8 +148,8 @@ pub fn run_until(
             return RunOutcome::Diverged(d);
         }
         k += 1;
-        if k % output_every == 0 {
-            on_output(solver);
+        if k % output_every == 0 && !on_output(solver) {
+            return RunOutcome::Ok;
         }
     }
     RunOutcome::Ok

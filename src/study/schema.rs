@@ -111,6 +111,15 @@ pub struct SpecimenScene {
     pub confining_pressure: f64,
     /// Stop when the axial strain reaches this value.
     pub max_strain: f64,
+    /// Stop earlier, once the axial stress has fallen below this fraction of its peak
+    /// after the peak (the test is over: the specimen has failed); 0 runs to
+    /// `max_strain`. The final state then shows the failure pattern rather than debris.
+    #[serde(default = "default_stop_below")]
+    pub stop_below: f64,
+}
+
+fn default_stop_below() -> f64 {
+    0.1
 }
 
 /// A slope section: parametric (height, angle, crest, toe, base) or a polygon.

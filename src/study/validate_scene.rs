@@ -30,6 +30,7 @@ pub(crate) fn check_scene(c: &mut Checker, scene: &Scene) {
             size(c, d, "height", s.height);
             c.range("scene.strain_rate", s.strain_rate, B::Open(0.0), B::Free, "strain rate", "1/s");
             c.range("scene.max_strain", s.max_strain, B::Open(0.0), B::Closed(0.5), "max strain", "");
+            c.range("scene.stop_below", s.stop_below, B::Closed(0.0), B::Open(1.0), "post-peak stop fraction", "");
             c.range(
                 "scene.confining_pressure",
                 s.confining_pressure,
