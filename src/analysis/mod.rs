@@ -5,6 +5,7 @@ pub mod export;
 pub mod plots;
 pub mod run_pictures;
 pub mod summary;
+pub mod sweep_pictures;
 
 pub use export::Format;
 pub use summary::{Z95, read_runs, summarize, wilson};

@@ -28,8 +28,10 @@ pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub color: RGBColor,
-    /// Marks each point as well as joining them.
+    /// Marks each point.
     pub markers: bool,
+    /// Joins the points in order.
+    pub line: bool,
 }
 
 /// The palette of the series, in order.
@@ -109,8 +111,9 @@ fn draw_line_chart(path: &Path, labels: Labels, series: &[Series]) -> anyhow::Re
             .map_err(&err)?;
         for s in series {
             let color = s.color;
+            let joined = if s.line { s.points.as_slice() } else { &[] };
             chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(2)))
+                .draw_series(LineSeries::new(joined.iter().copied(), color.stroke_width(2)))
                 .map_err(&err)?
                 .label(s.label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
@@ -213,7 +216,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("curve.png");
         let points: Vec<(f64, f64)> = (0..50).map(|k| (k as f64 * 1e-4, (k as f64).sin() * 1e6)).collect();
-        let s = Series { label: "σ".into(), points, color: PALETTE[0], markers: true };
+        let s = Series { label: "σ".into(), points, color: PALETTE[0], markers: true, line: true };
         line_chart(&path, Labels { title: "t", x: "strain", y: "stress (Pa)" }, &[s]).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(bytes[..8], PNG);

@@ -29,7 +29,7 @@ pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<Str
         (&study.scene, r.history.column("axial_strain"), r.history.column("axial_stress"))
     {
         let points = e.iter().zip(s).map(|(&e, &s)| (100.0 * e, 1e-6 * s)).collect();
-        let series = Series { label: String::new(), points, color: PALETTE[0], markers: false };
+        let series = Series { label: String::new(), points, color: PALETTE[0], markers: false, line: true };
         let title = format!("{}: axial stress against strain", study.name);
         plots::line_chart(
             &out.join("curve.png"),
@@ -57,8 +57,8 @@ pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<Str
             v
         };
         let series = [
-            Series { label: "stable".into(), points: pick(true), color: PALETTE[2], markers: true },
-            Series { label: "failed".into(), points: pick(false), color: PALETTE[1], markers: true },
+            Series { label: "stable".into(), points: pick(true), color: PALETTE[2], markers: true, line: true },
+            Series { label: "failed".into(), points: pick(false), color: PALETTE[1], markers: true, line: true },
         ];
         let title = match st.sf {
             Some(sf) => format!("{}: SF = {sf:.3} ({})", study.name, st.status),
@@ -79,6 +79,7 @@ pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<Str
                 points: t.iter().zip(c).map(|(&t, &c)| (t, c)).collect(),
                 color,
                 markers: false,
+                line: true,
             };
             let series = [line(ct, "tensile", TENSILE), line(cs, "shear", SHEAR)];
             let title = format!("{}: crack counts", study.name);
@@ -91,7 +92,13 @@ pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<Str
         for (k, m) in model.monitors.iter().enumerate() {
             if let Some(dy) = r.history.column(&format!("{}_dy", m.name)) {
                 let points = t.iter().zip(dy).map(|(&t, &d)| (t, d)).collect();
-                series.push(Series { label: format!("{} dy", m.name), points, color: PALETTE[k % 6], markers: false });
+                series.push(Series {
+                    label: format!("{} dy", m.name),
+                    points,
+                    color: PALETTE[k % 6],
+                    markers: false,
+                    line: true,
+                });
             }
         }
         let title = format!("{}: monitor displacement", study.name);

@@ -29,6 +29,10 @@ pub struct SummarizeArgs {
     /// Write to this file instead of stdout (needed for parquet).
     #[arg(long, short)]
     pub output: Option<PathBuf>,
+    /// Also draw the safety factor of every `ok` run against its case, with each case's
+    /// mean and the threshold, as a PNG.
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
 }
 
 /// The runs table of `path`, merging a folder that has parts but no runs.parquet,
@@ -94,6 +98,10 @@ pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
         true => default_by(&meta, &columns),
         false => args.by.clone(),
     };
+    if let Some(png) = &args.plot {
+        crate::analysis::sweep_pictures::safety_factors(png, &runs, args.threshold, &file.display().to_string())?;
+        eprintln!("wrote {}", png.display());
+    }
     let df = summary(runs, &by, args.threshold)?;
     let table = from_polars(&df)?;
     meta.retain(|(k, _)| !k.starts_with("iksph.summary."));
