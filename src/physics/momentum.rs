@@ -5,6 +5,8 @@
 //! enters with a minus sign: it acts as an extra pressure. The paper writes "+ T_ij"
 //! with T left undefined; with tension-positive stress the dissipative sign is minus.
 
+use super::stress_rate::VelocityGradient;
+
 /// σ/ρ² as (xx, yy, xy) for one particle.
 #[inline]
 pub fn stress_over_rho2(stress: [f64; 4], rho: f64) -> [f64; 3] {
@@ -16,6 +18,27 @@ pub fn stress_over_rho2(stress: [f64; 4], rho: f64) -> [f64; 3] {
 #[inline]
 pub fn pair_acceleration(m_j: f64, t: [f64; 3], gx: f64, gy: f64) -> [f64; 2] {
     [m_j * (t[0] * gx + t[2] * gy), m_j * (t[2] * gx + t[1] * gy)]
+}
+
+/// The stress part of Eq. 7 with the corrected kernel gradient (Bonet & Lok 1999):
+/// m_j [(σ_i/ρ_i²)·C_i∇_iW_ij + (σ_j/ρ_j²)·C_j∇_iW_ij], `s_*` = σ/ρ² and `c_*` the
+/// correction matrices C = M⁻ᵀ. Antisymmetric in (i, j) (∇_jW_ji = −∇_iW_ij), so linear
+/// momentum is conserved; and Σ_i m_i v_i·a_i = −Σ_i V_i σ_i : L̃_i for the corrected
+/// velocity gradient L̃_i = Σ_j (m_j/ρ_i)(v_j − v_i) ⊗ C_i∇_iW_ij, so the stress does
+/// exactly the work of the strain rate the stress is integrated with.
+#[inline]
+pub fn corrected_stress_acceleration(
+    m_j: f64,
+    (s_i, c_i): ([f64; 3], &VelocityGradient),
+    (s_j, c_j): ([f64; 3], &VelocityGradient),
+    gx: f64,
+    gy: f64,
+) -> [f64; 2] {
+    let (gix, giy) = c_i.apply(gx, gy);
+    let (gjx, gjy) = c_j.apply(gx, gy);
+    let a = pair_acceleration(m_j, s_i, gix, giy);
+    let b = pair_acceleration(m_j, s_j, gjx, gjy);
+    [a[0] + b[0], a[1] + b[1]]
 }
 
 #[cfg(test)]

@@ -44,6 +44,26 @@ impl VelocityGradient {
         }
     }
 
+    /// The Bonet & Lok (1999) correction matrix C = M⁻ᵀ from the moment matrix M (as
+    /// passed to `corrected`): the corrected kernel gradient is ∇̃W = C·∇W, so that
+    /// Σ_j V_j (v_j − v_i) ⊗ ∇̃W_ij = L·M⁻¹ = `corrected`. The momentum equation uses the
+    /// same ∇̃W (`momentum::corrected_stress_acceleration`), so that the stress does the
+    /// work of the corrected strain rate. Identity when M is (near) singular, as in
+    /// `corrected`.
+    pub fn correction_matrix(m: &VelocityGradient) -> VelocityGradient {
+        let det = m.xx * m.yy - m.xy * m.yx;
+        if det.abs() < 1e-3 {
+            return VelocityGradient { xx: 1.0, yy: 1.0, ..Default::default() };
+        }
+        VelocityGradient { xx: m.yy / det, xy: -m.yx / det, yx: -m.xy / det, yy: m.xx / det }
+    }
+
+    /// C·g for a kernel gradient g (self as the matrix C).
+    #[inline]
+    pub fn apply(&self, gx: f64, gy: f64) -> (f64, f64) {
+        (self.xx * gx + self.xy * gy, self.yx * gx + self.yy * gy)
+    }
+
     pub fn divergence(&self) -> f64 {
         self.xx + self.yy
     }

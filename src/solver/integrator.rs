@@ -121,7 +121,7 @@ impl Solver {
         if self.effects.walls {
             passes::wall_stress(&mut self.model, &self.nl);
         }
-        let inputs = passes::pair_inputs(&self.model);
+        let inputs = passes::pair_inputs(&self.model, &self.nl, &self.cuts);
         passes::accelerations(&self.model, &self.nl, &self.cuts, &inputs, &self.sound_speed, &mut self.acc);
         self.pair_visits += self.nl.pairs() as u64;
     }

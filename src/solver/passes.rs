@@ -81,11 +81,8 @@ pub fn is_fixed_wall(model: &Model, i: usize) -> bool {
 /// compression) but has no velocity gradient (its deviator stays zero).
 pub fn rates(model: &Model, nl: &NeighbourList, cuts: &[bool], out: &mut [Rate]) {
     let p = &model.particles;
-    let kernel = model.kernel;
-    let support2 = kernel.support() * kernel.support();
     let energy_on = model.eos.needs_energy();
     let xsph = model.xsph;
-    let correct = model.kernel_correction;
     out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         if p.kind[i] != Kind::Solid && !is_fixed_wall(model, i) {
             *rate = [0.0; 7];
@@ -97,45 +94,109 @@ pub fn rates(model: &Model, nl: &NeighbourList, cuts: &[bool], out: &mut [Rate])
             *rate = [0.0; 7];
             return;
         }
-        let (xi, yi) = (p.x[i], p.y[i]);
-        let mut drho = 0.0;
-        let mut grad = VelocityGradient::default();
-        let mut moment = VelocityGradient::default();
-        let (mut xsx, mut xsy) = (0.0, 0.0);
-        for k in nl.offsets[i]..nl.offsets[i + 1] {
-            let j = nl.indices[k] as usize;
-            if !contact_only && pair_mode(model, cuts, k, i, j) != PairMode::Full {
-                continue;
-            }
-            let (dx, dy) = (xi - p.x[j], yi - p.y[j]);
-            let r2 = dx * dx + dy * dy;
-            if r2 >= support2 {
-                continue;
-            }
-            let f = kernel.grad_factor(r2.sqrt());
-            let (gx, gy) = (f * dx, f * dy);
-            let (vx, vy) = relative_velocity(model, i, j);
-            drho += continuity::density_rate_term(p.mass[j], vx, vy, gx, gy);
-            if !contact_only {
-                grad.add(p.mass[j] / p.rho[j], vx, vy, gx, gy);
-                if correct {
-                    // x_ij plays the role of v_ij: M = Σ V_j (x_j − x_i) ⊗ ∇W.
-                    moment.add(p.mass[j] / p.rho[j], dx, dy, gx, gy);
-                }
-                if xsph > 0.0 && p.kind[j] == Kind::Solid {
-                    let w = p.mass[j] * kernel.w(r2.sqrt()) / (0.5 * (p.rho[i] + p.rho[j]));
-                    xsx -= w * vx;
-                    xsy -= w * vy;
-                }
-            }
-        }
-        if correct {
-            grad = grad.corrected(&moment);
-        }
-        let [dtxx, dtyy, dtxy] = stress_rate::jaumann_rate(p.shear[i], &grad, p.txx[i], p.tyy[i], p.txy[i]);
-        let de = if energy_on { energy::specific_energy_rate(p.stress(i), grad.strain_rate(), p.rho[i]) } else { 0.0 };
-        *rate = [drho, dtxx, dtyy, dtxy, de, xsph * xsx, xsph * xsy];
+        let g = gather_rates(model, nl, cuts, i, contact_only);
+        let [dtxx, dtyy, dtxy] = stress_rate::jaumann_rate(p.shear[i], &g.grad, p.txx[i], p.tyy[i], p.txy[i]);
+        let de =
+            if energy_on { energy::specific_energy_rate(p.stress(i), g.grad.strain_rate(), p.rho[i]) } else { 0.0 };
+        *rate = [g.drho, dtxx, dtyy, dtxy, de, xsph * g.xsph[0], xsph * g.xsph[1]];
     });
+}
+
+/// The neighbour sums of pass A for particle i.
+pub(crate) struct Gathered {
+    pub drho: f64,
+    /// The velocity gradient (corrected, L̃, with the kernel correction).
+    pub grad: VelocityGradient,
+    /// The XSPH sum (before the factor ε).
+    pub xsph: [f64; 2],
+}
+
+/// Pass A's sums for particle i. Without the kernel correction: continuity
+/// Σ m_j v_ij·∇W and L = Σ (m_j/ρ_j)(v_j − v_i) ⊗ ∇W. With it (Bonet & Lok 1999,
+/// applied consistently with `pair_acceleration`): L̃ = L·M⁻¹ with both sums taken with
+/// the volume m_j/ρ_i, which makes the stress power of the momentum equation
+/// (σ_i/ρ_i² + σ_j/ρ_j² form) exactly Σ V_i σ_i : L̃_i, and dρ/dt = −ρ_i tr L̃.
+#[inline]
+pub(crate) fn gather_rates(model: &Model, nl: &NeighbourList, cuts: &[bool], i: usize, contact_only: bool) -> Gathered {
+    let p = &model.particles;
+    let kernel = model.kernel;
+    let support2 = kernel.support() * kernel.support();
+    let xsph = model.xsph;
+    let correct = model.kernel_correction && !contact_only;
+    let (xi, yi) = (p.x[i], p.y[i]);
+    let inv_rho_i = 1.0 / p.rho[i];
+    let mut drho = 0.0;
+    let mut grad = VelocityGradient::default();
+    let mut moment = VelocityGradient::default();
+    let (mut xsx, mut xsy) = (0.0, 0.0);
+    for k in nl.offsets[i]..nl.offsets[i + 1] {
+        let j = nl.indices[k] as usize;
+        if !contact_only && pair_mode(model, cuts, k, i, j) != PairMode::Full {
+            continue;
+        }
+        let (dx, dy) = (xi - p.x[j], yi - p.y[j]);
+        let r2 = dx * dx + dy * dy;
+        if r2 >= support2 {
+            continue;
+        }
+        let f = kernel.grad_factor(r2.sqrt());
+        let (gx, gy) = (f * dx, f * dy);
+        let (vx, vy) = relative_velocity(model, i, j);
+        if !correct {
+            drho += continuity::density_rate_term(p.mass[j], vx, vy, gx, gy);
+        }
+        if !contact_only {
+            if correct {
+                let vol = p.mass[j] * inv_rho_i;
+                grad.add(vol, vx, vy, gx, gy);
+                // x_ij plays the role of v_ij: M = Σ V_j (x_j − x_i) ⊗ ∇W.
+                moment.add(vol, dx, dy, gx, gy);
+            } else {
+                grad.add(p.mass[j] / p.rho[j], vx, vy, gx, gy);
+            }
+            if xsph > 0.0 && p.kind[j] == Kind::Solid {
+                let w = p.mass[j] * kernel.w(r2.sqrt()) / (0.5 * (p.rho[i] + p.rho[j]));
+                xsx -= w * vx;
+                xsy -= w * vy;
+            }
+        }
+    }
+    if correct {
+        grad = grad.corrected(&moment);
+        drho = -p.rho[i] * grad.divergence();
+    }
+    Gathered { drho, grad, xsph: [xsx, xsy] }
+}
+
+/// The kernel-correction matrices C_i = M_i⁻ᵀ at the current positions, from the same
+/// pairs, volumes and arithmetic as the moment matrix of `gather_rates` (so pass A's
+/// L̃ and pass B's forces use the same corrected gradient).
+fn correction_matrices(model: &Model, nl: &NeighbourList, cuts: &[bool]) -> Vec<VelocityGradient> {
+    let p = &model.particles;
+    let kernel = model.kernel;
+    let support2 = kernel.support() * kernel.support();
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            let (xi, yi) = (p.x[i], p.y[i]);
+            let inv_rho_i = 1.0 / p.rho[i];
+            let mut moment = VelocityGradient::default();
+            for k in nl.offsets[i]..nl.offsets[i + 1] {
+                let j = nl.indices[k] as usize;
+                if pair_mode(model, cuts, k, i, j) != PairMode::Full {
+                    continue;
+                }
+                let (dx, dy) = (xi - p.x[j], yi - p.y[j]);
+                let r2 = dx * dx + dy * dy;
+                if r2 >= support2 {
+                    continue;
+                }
+                let f = kernel.grad_factor(r2.sqrt());
+                moment.add(p.mass[j] * inv_rho_i, dx, dy, f * dx, f * dy);
+            }
+            VelocityGradient::correction_matrix(&moment)
+        })
+        .collect()
 }
 
 /// Extrapolates the solid stress onto every wall particle (see `physics::walls`), and
@@ -195,20 +256,22 @@ pub fn wall_stress(model: &mut Model, nl: &NeighbourList) {
 }
 
 /// Per-particle quantities pass B reads for every neighbour: σ/ρ², the artificial
-/// stress tensor R, and the sound speed.
+/// stress tensor R, and the kernel-correction matrices C (empty without correction).
 pub struct PairInputs {
     pub s_over_rho2: Vec<[f64; 3]>,
     pub art: Vec<[f64; 3]>,
+    pub correction: Vec<VelocityGradient>,
 }
 
-pub fn pair_inputs(model: &Model) -> PairInputs {
+pub fn pair_inputs(model: &Model, nl: &NeighbourList, cuts: &[bool]) -> PairInputs {
     let p = &model.particles;
     let s_over_rho2 = (0..p.len()).into_par_iter().map(|i| momentum::stress_over_rho2(p.stress(i), p.rho[i])).collect();
     let art = match &model.artificial_stress {
         Some(a) => (0..p.len()).into_par_iter().map(|i| a.tensor(p.stress(i), p.rho[i])).collect(),
         None => Vec::new(),
     };
-    PairInputs { s_over_rho2, art }
+    let correction = if model.kernel_correction { correction_matrices(model, nl, cuts) } else { Vec::new() };
+    PairInputs { s_over_rho2, art, correction }
 }
 
 /// Pass B: acceleration of every solid particle (internal forces, external tractions
@@ -251,7 +314,7 @@ pub fn wall_force(
     sound_speed: &[f64],
     select: impl Fn(usize) -> bool + Sync,
 ) -> [f64; 2] {
-    let inputs = pair_inputs(model);
+    let inputs = pair_inputs(model, nl, cuts);
     let p = &model.particles;
     let per: Vec<[f64; 2]> = (0..p.len())
         .into_par_iter()
@@ -301,7 +364,11 @@ fn pair_acceleration(
     let r = r2.sqrt();
     let f = kernel.grad_factor(r);
     let (gx, gy) = (f * dx, f * dy);
-    let mut t = if mode == PairMode::Contact {
+    // With the kernel correction the stress term goes through `corrected` below.
+    let corrected = mode == PairMode::Full && !inputs.correction.is_empty();
+    let mut t = if corrected {
+        [0.0; 3]
+    } else if mode == PairMode::Contact {
         let q = -(p.p[i].max(0.0) / (p.rho[i] * p.rho[i]) + p.p[j].max(0.0) / (p.rho[j] * p.rho[j]));
         [q, q, 0.0]
     } else {
@@ -322,12 +389,138 @@ fn pair_acceleration(
         t[0] -= pi;
         t[1] -= pi;
     }
-    let [fx, fy] = momentum::pair_acceleration(p.mass[j], t, gx, gy);
+    let [mut fx, mut fy] = momentum::pair_acceleration(p.mass[j], t, gx, gy);
+    if corrected {
+        let (si, sj) = (inputs.s_over_rho2[i], inputs.s_over_rho2[j]);
+        let (ci, cj) = (&inputs.correction[i], &inputs.correction[j]);
+        let [cx, cy] = momentum::corrected_stress_acceleration(p.mass[j], (si, ci), (sj, cj), gx, gy);
+        fx += cx;
+        fy += cy;
+    }
     let n = p.normal[j];
     if p.kind[j] == Kind::Wall && (n[0] != 0.0 || n[1] != 0.0) {
         let fnorm = fx * n[0] + fy * n[1];
         [fnorm * n[0], fnorm * n[1]]
     } else {
         [fx, fy]
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::needless_range_loop)]
+mod tests {
+    use super::*;
+    use crate::study::schema::ArtificialViscosity;
+
+    /// A small plate with the consistent kernel correction on, no viscosity, artificial
+    /// stress or XSPH, the solid jittered off the lattice and given random velocities,
+    /// stresses and densities (walls at rest, with their own random stress).
+    fn corrected_plate() -> (Model, NeighbourList) {
+        let mut study = crate::run::bench::plate_study(400);
+        study.numerics.kernel_correction = true;
+        study.numerics.artificial_stress = 0.0;
+        study.numerics.xsph = 0.0;
+        study.numerics.artificial_viscosity = ArtificialViscosity { alpha: 0.0, beta: 0.0 };
+        let mut model = crate::scene::build(&study, 1).unwrap().model;
+        let dx = model.dx;
+        let mut s = 7u64;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let p = &mut model.particles;
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Solid {
+                p.x[i] += 0.2 * dx * rnd();
+                p.y[i] += 0.2 * dx * rnd();
+                p.vx[i] = rnd();
+                p.vy[i] = rnd();
+            }
+            p.rho[i] *= 1.0 + 0.02 * rnd();
+            p.p[i] = 1.0e4 * rnd();
+            p.txx[i] = 1.0e4 * rnd();
+            p.tyy[i] = 1.0e4 * rnd();
+            p.txy[i] = 1.0e4 * rnd();
+        }
+        let nl = NeighbourList::build(&p.x, &p.y, model.kernel.support(), 0.25 * dx);
+        (model, nl)
+    }
+
+    /// The corrected pair force is antisymmetric: over a body without walls Σ m_i a_i = 0
+    /// to round-off, although each particle's own correction matrix differs.
+    #[test]
+    fn corrected_momentum_conserves_linear_momentum() {
+        let (mut model, _) = corrected_plate();
+        let p = &mut model.particles;
+        for i in 0..p.len() {
+            p.kind[i] = Kind::Solid;
+        }
+        let nl = NeighbourList::build(&p.x, &p.y, model.kernel.support(), 0.25 * model.dx);
+        let inputs = pair_inputs(&model, &nl, &[]);
+        let c = &inputs.correction;
+        assert!(c.iter().any(|c| (c.xx - 1.0).abs() > 0.1), "free-surface particles are corrected");
+        let sound = vec![1.0; model.particles.len()];
+        let mut acc = vec![[0.0; 2]; model.particles.len()];
+        accelerations(&model, &nl, &[], &inputs, &sound, &mut acc);
+        let p = &model.particles;
+        let (mut fx, mut fy, mut scale) = (0.0, 0.0, 0.0);
+        for i in 0..p.len() {
+            fx += p.mass[i] * acc[i][0];
+            fy += p.mass[i] * acc[i][1];
+            scale += p.mass[i] * (acc[i][0].abs() + acc[i][1].abs());
+        }
+        assert!(fx.abs() < 1e-12 * scale && fy.abs() < 1e-12 * scale, "Σ m a = ({fx}, {fy}) of {scale}");
+    }
+
+    /// Power balance of the corrected scheme: the stress forces do exactly the work of
+    /// the corrected strain rate, Σ_i m_i a_i·v_i = −Σ_i V_i σ_i : L̃_i (V_i = m_i/ρ_i),
+    /// over solid and fixed-wall particles (walls at rest), to round-off; and continuity
+    /// is dρ/dt = −ρ tr L̃.
+    #[test]
+    fn corrected_scheme_balances_stress_power() {
+        let (model, nl) = corrected_plate();
+        let p = &model.particles;
+        let inputs = pair_inputs(&model, &nl, &[]);
+        let sound = vec![1.0; p.len()];
+        let mut acc = vec![[0.0; 2]; p.len()];
+        accelerations(&model, &nl, &[], &inputs, &sound, &mut acc);
+        let (mut kinetic, mut stress, mut scale) = (0.0, 0.0, 0.0);
+        for i in 0..p.len() {
+            assert!(p.kind[i] == Kind::Solid || is_fixed_wall(&model, i));
+            kinetic += p.mass[i] * (acc[i][0] * p.vx[i] + acc[i][1] * p.vy[i]);
+            let g = gather_rates(&model, &nl, &[], i, false);
+            let l = g.grad;
+            let s = p.stress(i);
+            let work = p.mass[i] / p.rho[i] * (s[0] * l.xx + s[1] * l.yy + s[2] * (l.xy + l.yx));
+            stress += work;
+            scale += work.abs();
+            assert!((g.drho + p.rho[i] * l.divergence()).abs() <= 1e-12 * g.drho.abs().max(1e-300));
+        }
+        assert!(scale > 0.0);
+        assert!((kinetic + stress).abs() < 1e-10 * scale, "Σ m a·v = {kinetic}, Σ V σ:L̃ = {stress} (of {scale})");
+    }
+
+    /// Without the correction, the power does not balance to round-off on the jittered
+    /// cloud (the test above would catch a correction that silently does nothing).
+    #[test]
+    fn uncorrected_scheme_does_not_balance_exactly() {
+        let (mut model, nl) = corrected_plate();
+        model.kernel_correction = false;
+        let p = &model.particles;
+        let inputs = pair_inputs(&model, &nl, &[]);
+        assert!(inputs.correction.is_empty());
+        let sound = vec![1.0; p.len()];
+        let mut acc = vec![[0.0; 2]; p.len()];
+        accelerations(&model, &nl, &[], &inputs, &sound, &mut acc);
+        let (mut kinetic, mut stress, mut scale) = (0.0, 0.0, 0.0);
+        for i in 0..p.len() {
+            kinetic += p.mass[i] * (acc[i][0] * p.vx[i] + acc[i][1] * p.vy[i]);
+            let l = gather_rates(&model, &nl, &[], i, false).grad;
+            let s = p.stress(i);
+            let work = p.mass[i] / p.rho[i] * (s[0] * l.xx + s[1] * l.yy + s[2] * (l.xy + l.yx));
+            stress += work;
+            scale += work.abs();
+        }
+        assert!((kinetic + stress).abs() > 1e-6 * scale);
     }
 }

@@ -248,10 +248,11 @@ pub struct Numerics {
     /// (alternating) displacement modes that otherwise creep during long relaxations.
     /// 0 switches it off.
     pub xsph: f64,
-    /// Bonet–Lok kernel-gradient correction of the velocity gradient (exact for linear
-    /// velocity fields, also at free surfaces). Off by default: applied to the velocity
-    /// gradient alone it breaks the energy consistency with the momentum equation (the
-    /// oscillating plate gains energy and its period lengthens).
+    /// Bonet–Lok kernel-gradient correction (exact for linear velocity fields, also at
+    /// free surfaces), applied consistently to the velocity gradient, the continuity
+    /// equation (dρ/dt = −ρ tr L̃) and the stress term of the momentum equation, so the
+    /// stress does exactly the work of the corrected strain rate (solver::passes). Off
+    /// by default (the other validated cases were calibrated without it).
     pub kernel_correction: bool,
     pub damping: Damping,
     /// Equilibrium when the unbalanced-force ratio falls below this.
