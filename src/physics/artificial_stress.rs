@@ -25,18 +25,26 @@ impl ArtificialStress {
         if l1 <= 0.0 {
             return [0.0; 3];
         }
-        let theta = 0.5 * sxy.atan2(half_diff);
-        let (s, c) = theta.sin_cos();
+        // Principal direction θ from cos 2θ = (σxx − σyy)/2r, sin 2θ = σxy/r, without
+        // trigonometric calls: c² = (1 + cos 2θ)/2, s² = (1 − cos 2θ)/2, sc = sin 2θ/2.
+        let (cos2, sin2) = if radius > 0.0 { (half_diff / radius, sxy / radius) } else { (1.0, 0.0) };
+        let (cc, ss, sc) = (0.5 * (1.0 + cos2), 0.5 * (1.0 - cos2), 0.5 * sin2);
         let scale = -self.epsilon / (rho * rho);
         let r1 = scale * l1;
         let r2 = if l2 > 0.0 { scale * l2 } else { 0.0 };
-        [r1 * c * c + r2 * s * s, r1 * s * s + r2 * c * c, (r1 - r2) * s * c]
+        [r1 * cc + r2 * ss, r1 * ss + r2 * cc, (r1 - r2) * sc]
     }
 
-    /// f_ij^n.
+    /// f_ij^n. The usual n = 4 is two squarings (`powf` was a third of the run time).
     #[inline]
     pub fn pair_weight(&self, w_r: f64) -> f64 {
-        (w_r / self.w_dx).powf(self.exponent)
+        let f = w_r / self.w_dx;
+        if self.exponent == 4.0 {
+            let f2 = f * f;
+            f2 * f2
+        } else {
+            f.powf(self.exponent)
+        }
     }
 }
 
@@ -59,7 +67,20 @@ mod tests {
         assert!((r[2] - expect * sn * cs).abs() < 1e-12 * expect.abs());
         // Pure compression: nothing.
         assert_eq!(a.tensor([-1.0e6, -2.0e6, 0.0, -1.0e6], rho), [0.0; 3]);
-        // Weight is 1 at r = dx.
+        // Weight is 1 at r = dx; n = 4 by squaring agrees with powf.
         assert!((a.pair_weight(1.0) - 1.0).abs() < 1e-15);
+        assert!((a.pair_weight(0.7) - 0.7f64.powf(4.0)).abs() < 1e-15);
+        let b = ArtificialStress { exponent: 3.5, ..a };
+        assert!((b.pair_weight(0.7) - 0.7f64.powf(3.5)).abs() < 1e-15);
+        // Biaxial tension with shear: R = −ε σ/ρ² exactly (both principal values tensile).
+        let st = [2.0e6, 1.0e6, 0.4e6, 0.0];
+        let r = a.tensor(st, rho);
+        for (got, want) in r.iter().zip([st[0], st[1], st[2]]) {
+            assert!((got - (-0.3 * want / (rho * rho))).abs() < 1e-12 * (0.3 * 2.0e6 / (rho * rho)));
+        }
+        // Isotropic tension (no principal direction): R = −ε σ/ρ² I.
+        let r = a.tensor([1.0e6, 1.0e6, 0.0, 1.0e6], rho);
+        assert!((r[0] - expect).abs() < 1e-12 * expect.abs() && (r[1] - expect).abs() < 1e-12 * expect.abs());
+        assert_eq!(r[2], 0.0);
     }
 }

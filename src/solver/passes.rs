@@ -20,7 +20,7 @@ pub type Rate = [f64; 7];
 
 /// Relative velocity v_i − v_j as seen by solid particle i; a roller wall only resists
 /// motion along its normal (free slip), so only that component counts.
-#[inline]
+#[inline(always)]
 fn relative_velocity(model: &Model, i: usize, j: usize) -> (f64, f64) {
     let p = &model.particles;
     let (vx, vy) = (p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]);
@@ -83,6 +83,7 @@ pub fn rates(model: &Model, nl: &NeighbourList, cuts: &[bool], out: &mut [Rate])
     let p = &model.particles;
     let energy_on = model.eos.needs_energy();
     let xsph = model.xsph;
+    let vol = volumes(model);
     out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         if p.kind[i] != Kind::Solid && !is_fixed_wall(model, i) {
             *rate = [0.0; 7];
@@ -94,7 +95,7 @@ pub fn rates(model: &Model, nl: &NeighbourList, cuts: &[bool], out: &mut [Rate])
             *rate = [0.0; 7];
             return;
         }
-        let g = gather_rates(model, nl, cuts, i, contact_only);
+        let g = gather_rates(model, nl, cuts, &vol, i, contact_only);
         let [dtxx, dtyy, dtxy] = stress_rate::jaumann_rate(p.shear[i], &g.grad, p.txx[i], p.tyy[i], p.txy[i]);
         let de =
             if energy_on { energy::specific_energy_rate(p.stress(i), g.grad.strain_rate(), p.rho[i]) } else { 0.0 };
@@ -117,7 +118,14 @@ pub(crate) struct Gathered {
 /// the volume m_j/ρ_i, which makes the stress power of the momentum equation
 /// (σ_i/ρ_i² + σ_j/ρ_j² form) exactly Σ V_i σ_i : L̃_i, and dρ/dt = −ρ_i tr L̃.
 #[inline]
-pub(crate) fn gather_rates(model: &Model, nl: &NeighbourList, cuts: &[bool], i: usize, contact_only: bool) -> Gathered {
+pub(crate) fn gather_rates(
+    model: &Model,
+    nl: &NeighbourList,
+    cuts: &[bool],
+    vol: &[f64],
+    i: usize,
+    contact_only: bool,
+) -> Gathered {
     let p = &model.particles;
     let kernel = model.kernel;
     let support2 = kernel.support() * kernel.support();
@@ -139,7 +147,8 @@ pub(crate) fn gather_rates(model: &Model, nl: &NeighbourList, cuts: &[bool], i: 
         if r2 >= support2 {
             continue;
         }
-        let f = kernel.grad_factor(r2.sqrt());
+        let r = r2.sqrt();
+        let (w, f) = if xsph > 0.0 { kernel.w_and_grad_factor(r) } else { (0.0, kernel.grad_factor(r)) };
         let (gx, gy) = (f * dx, f * dy);
         let (vx, vy) = relative_velocity(model, i, j);
         if !correct {
@@ -152,10 +161,10 @@ pub(crate) fn gather_rates(model: &Model, nl: &NeighbourList, cuts: &[bool], i: 
                 // x_ij plays the role of v_ij: M = Σ V_j (x_j − x_i) ⊗ ∇W.
                 moment.add(vol, dx, dy, gx, gy);
             } else {
-                grad.add(p.mass[j] / p.rho[j], vx, vy, gx, gy);
+                grad.add(vol[j], vx, vy, gx, gy);
             }
             if xsph > 0.0 && p.kind[j] == Kind::Solid {
-                let w = p.mass[j] * kernel.w(r2.sqrt()) / (0.5 * (p.rho[i] + p.rho[j]));
+                let w = p.mass[j] * w / (0.5 * (p.rho[i] + p.rho[j]));
                 xsx -= w * vx;
                 xsy -= w * vy;
             }
@@ -166,6 +175,12 @@ pub(crate) fn gather_rates(model: &Model, nl: &NeighbourList, cuts: &[bool], i: 
         drho = -p.rho[i] * grad.divergence();
     }
     Gathered { drho, grad, xsph: [xsx, xsy] }
+}
+
+/// Particle volumes m/ρ (computed once per pass instead of once per pair).
+pub(crate) fn volumes(model: &Model) -> Vec<f64> {
+    let p = &model.particles;
+    (0..p.len()).into_par_iter().map(|i| p.mass[i] / p.rho[i]).collect()
 }
 
 /// The kernel-correction matrices C_i = M_i⁻ᵀ at the current positions, from the same
@@ -339,7 +354,7 @@ pub fn wall_force(
 
 /// The acceleration of solid i due to neighbour j, the k-th stored pair: Eq. 7 with the
 /// stress term, artificial stress, artificial viscosity, and the roller projection.
-#[inline]
+#[inline(always)]
 fn pair_acceleration(
     model: &Model,
     cuts: &[bool],
@@ -362,7 +377,7 @@ fn pair_acceleration(
         return [0.0; 2];
     }
     let r = r2.sqrt();
-    let f = kernel.grad_factor(r);
+    let (w, f) = kernel.w_and_grad_factor(r);
     let (gx, gy) = (f * dx, f * dy);
     // With the kernel correction the stress term goes through `corrected` below.
     let corrected = mode == PairMode::Full && !inputs.correction.is_empty();
@@ -377,7 +392,7 @@ fn pair_acceleration(
     };
     if let (Some(a), PairMode::Full) = (&model.artificial_stress, mode) {
         let (ri, rj) = (inputs.art[i], inputs.art[j]);
-        let fw = a.pair_weight(kernel.w(r));
+        let fw = a.pair_weight(w);
         t[0] += fw * (ri[0] + rj[0]);
         t[1] += fw * (ri[1] + rj[1]);
         t[2] += fw * (ri[2] + rj[2]);
@@ -484,11 +499,12 @@ mod tests {
         let sound = vec![1.0; p.len()];
         let mut acc = vec![[0.0; 2]; p.len()];
         accelerations(&model, &nl, &[], &inputs, &sound, &mut acc);
+        let vol = volumes(&model);
         let (mut kinetic, mut stress, mut scale) = (0.0, 0.0, 0.0);
         for i in 0..p.len() {
             assert!(p.kind[i] == Kind::Solid || is_fixed_wall(&model, i));
             kinetic += p.mass[i] * (acc[i][0] * p.vx[i] + acc[i][1] * p.vy[i]);
-            let g = gather_rates(&model, &nl, &[], i, false);
+            let g = gather_rates(&model, &nl, &[], &vol, i, false);
             let l = g.grad;
             let s = p.stress(i);
             let work = p.mass[i] / p.rho[i] * (s[0] * l.xx + s[1] * l.yy + s[2] * (l.xy + l.yx));
@@ -512,10 +528,11 @@ mod tests {
         let sound = vec![1.0; p.len()];
         let mut acc = vec![[0.0; 2]; p.len()];
         accelerations(&model, &nl, &[], &inputs, &sound, &mut acc);
+        let vol = volumes(&model);
         let (mut kinetic, mut stress, mut scale) = (0.0, 0.0, 0.0);
         for i in 0..p.len() {
             kinetic += p.mass[i] * (acc[i][0] * p.vx[i] + acc[i][1] * p.vy[i]);
-            let l = gather_rates(&model, &nl, &[], i, false).grad;
+            let l = gather_rates(&model, &nl, &[], &vol, i, false).grad;
             let s = p.stress(i);
             let work = p.mass[i] / p.rho[i] * (s[0] * l.xx + s[1] * l.yy + s[2] * (l.xy + l.yx));
             stress += work;

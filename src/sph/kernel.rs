@@ -59,6 +59,32 @@ impl Kernel {
             }
     }
 
+    /// (W(r), grad_factor(r)) in one evaluation, bit-identical to the two separate calls
+    /// (the hot loops need both at the same distance). r > 0.
+    #[inline(always)]
+    pub fn w_and_grad_factor(&self, r: f64) -> (f64, f64) {
+        let q = r * self.inv_h;
+        if q >= 2.0 || r <= 0.0 {
+            return (if q >= 2.0 { 0.0 } else { self.w(r) }, 0.0);
+        }
+        let (w, dwdq_over) = match self.kind {
+            KernelKind::CubicSpline => {
+                if q < 1.0 {
+                    (1.0 - 1.5 * q * q + 0.75 * q * q * q, -3.0 * q + 2.25 * q * q)
+                } else {
+                    let t = 2.0 - q;
+                    (0.25 * t * t * t, -0.75 * t * t)
+                }
+            }
+            KernelKind::WendlandC2 => {
+                let t = 1.0 - 0.5 * q;
+                let t2 = t * t;
+                (t2 * t2 * (2.0 * q + 1.0), -5.0 * q * t * t * t)
+            }
+        };
+        (self.norm_w * w, self.norm_dw * dwdq_over / r)
+    }
+
     /// (1/r)·dW/dr, so that ∇_i W_ij = grad_factor(r)·(x_i − x_j).
     /// Finite at r → 0 for both kernels' forms used here (r > 0 always for neighbours).
     #[inline]
@@ -104,6 +130,20 @@ mod tests {
             }
             assert!((int_w - 1.0).abs() < 1e-6, "{kind:?}: ∫W = {int_w}");
             assert!((int_moment + 2.0).abs() < 1e-5, "{kind:?}: moment {int_moment}");
+        }
+    }
+
+    /// The combined evaluation is bit-identical to `w` and `grad_factor`.
+    #[test]
+    fn combined_evaluation_matches() {
+        for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+            let k = Kernel::new(kind, 1.3);
+            for i in 0..300 {
+                let r = i as f64 * 0.01;
+                let (w, f) = k.w_and_grad_factor(r);
+                assert_eq!(w.to_bits(), k.w(r).to_bits(), "{kind:?} r={r}");
+                assert_eq!(f.to_bits(), k.grad_factor(r).to_bits(), "{kind:?} r={r}");
+            }
         }
     }
 
