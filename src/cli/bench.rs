@@ -30,8 +30,14 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
         let peer = run_pysph(&ours, args.steps, args.threads)?;
         let ratio = peer["seconds_per_step"].as_f64().unwrap_or(f64::NAN)
             / ours["seconds_per_step"].as_f64().unwrap_or(f64::NAN);
+        // The same ratio on CPU time (robust when other processes share the core).
+        let cpu_ratio = match (peer["cpu_seconds"].as_f64(), ours["cpu_seconds"].as_f64()) {
+            (Some(theirs), Some(mine)) if mine > 0.0 => Some(theirs / mine),
+            _ => None,
+        };
         report["pysph"] = peer;
         report["speedup_per_step"] = json!(ratio);
+        report["speedup_per_step_cpu"] = json!(cpu_ratio);
     }
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(ExitCode::SUCCESS)
