@@ -24,6 +24,10 @@ gravity: 0.0
 fracture: {coupling: pairwise, damaged: contact}
 numerics:
   artificial_stress: 0.0
+  # The consistent Bonet-Lok correction: without it the particles beside the platen
+  # corners, whose kernels are truncated by the free sides, carry a few per cent more
+  # stress than the mean and fail first (peak 8% low at this spacing, 6% at half).
+  kernel_correction: true
   damping: none
 run:
   until: equilibrium
