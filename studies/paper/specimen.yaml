@@ -29,6 +29,7 @@ heterogeneity:
   mean_is: mean
 numerics:
   artificial_stress: 0.0
+  kernel_correction: true     # as validated on studies/validation/ucs_homogeneous.yaml
   damping: none
 run:
   output_every: 100
