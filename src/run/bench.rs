@@ -94,7 +94,16 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
     let spacing = (0.05 * 0.1 / particles as f64).sqrt();
     let base = vec![format!("scene.spacing={spacing}")];
     let variants: [(&str, &[&str]); 3] = [
-        ("elastic", &["material.model=elastic", "fracture=null"]),
+        (
+            "elastic",
+            &[
+                "material.model=elastic",
+                "fracture=null",
+                "material.tensile_strength=null",
+                "material.cohesion=null",
+                "material.friction_angle=null",
+            ],
+        ),
         ("brittle", &[]),
         (
             "brittle_weibull_fissures",
@@ -114,11 +123,12 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
         let mut solver = Solver::new(scene.model);
         solver.end_relaxation();
         solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
-        let started = Instant::now();
+        let (started, cpu0) = (Instant::now(), process_cpu_seconds());
         for _ in 0..steps {
             solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
         }
         let secs = started.elapsed().as_secs_f64();
+        let cpu = process_cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) / steps as f64);
         let n = solver.model.particles.len();
         out.insert(
             name.into(),
@@ -126,12 +136,15 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
                 "particles": n,
                 "steps": steps,
                 "seconds_per_step": secs / steps as f64,
+                "cpu_seconds_per_step": cpu,
                 "ns_per_particle_step": secs * 1e9 / (steps as f64 * n as f64),
                 "active_effects": solver.effects.names(&solver.model),
             }),
         );
     }
-    let per = |k: &str| out[k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN);
+    // CPU time where the platform gives it (fairer on a shared machine), else wall time.
+    let per =
+        |k: &str| out[k]["cpu_seconds_per_step"].as_f64().or(out[k]["seconds_per_step"].as_f64()).unwrap_or(f64::NAN);
     let (elastic, brittle, full) = (per("elastic"), per("brittle"), per("brittle_weibull_fissures"));
     out.insert("brittle_over_elastic".into(), json!(brittle / elastic));
     out.insert("full_over_elastic".into(), json!(full / elastic));
