@@ -59,7 +59,9 @@ pub fn levels(
         .push("factor", ColumnData::F64(l.iter().map(|x| x.factor).collect()))?
         .push("steps", ColumnData::U64(l.iter().map(|x| x.steps).collect()))?
         .push("converged", ColumnData::Bool(l.iter().map(|x| x.converged).collect()))?
-        .push("stable", ColumnData::Bool(l.iter().map(|x| x.stable).collect()))?;
+        .push("stable", ColumnData::Bool(l.iter().map(|x| x.stable).collect()))?
+        .push("unbalanced_force_ratio", ColumnData::F64(l.iter().map(|x| x.unbalanced_force_ratio).collect()))?
+        .push("crest_moved", ColumnData::F64(l.iter().map(|x| x.crest_moved).collect()))?;
     for (k, m) in monitors.iter().enumerate() {
         t.add(format!("{}_dx", m.name), ColumnData::F64(l.iter().map(|x| x.monitor_dx[k]).collect()))?;
         t.add(format!("{}_dy", m.name), ColumnData::F64(l.iter().map(|x| x.monitor_dy[k]).collect()))?;

@@ -1,13 +1,25 @@
 //! When has a level failed? (Sec. 2.6, Fig. 3: "the displacement of the monitoring point
 //! at the crest increases rapidly".)
 //!
-//! A level is **stable** when its relaxation converges (unbalanced-force ratio below
-//! `numerics.equilibrium_tolerance`) within `run.max_steps`. It has **failed** when it
-//! does not converge *and* the crest monitor moved more than
-//! `analysis.failure_displacement` particle spacings during the last quarter of the
-//! relaxation (it keeps moving). A relaxation that neither converges nor moves (slow
-//! creep below the threshold) counts as stable, and is flagged `converged = false` in
-//! the level's history row.
+//! The crest monitor's displacement since the start of the level, |u(t) − u(0)|, is
+//! sampled during the relaxation (`trace`, 200 samples over `run.max_steps`). With
+//! d = dx·`analysis.failure_displacement` and the increments Δ₄ (last quarter of the
+//! samples) and Δ₃ (the quarter before), a level has **failed** when
+//!
+//! 1. the crest moved more than d during the level, *whether or not the relaxation
+//!    converged*: SPH follows large deformation, so a slope that collapses slumps into
+//!    a flatter heap which is in equilibrium again (seen at the vertical cut: levels
+//!    that "converged" with the crest 1–3 m lower, counted stable, gave N = 7 at
+//!    dx = 1 m); or
+//! 2. the relaxation did not converge within `run.max_steps` and the crest is still
+//!    moving without slowing down: Δ₄ > dx·`analysis.failure_creep` and
+//!    Δ₄ ≥ Δ₃ (Griffiths & Lane 1999: non-convergence with growing displacement).
+//!
+//! Otherwise it is **stable**: it converged (unbalanced-force ratio below
+//! `numerics.equilibrium_tolerance` and small kinetic energy) with the crest moving less
+//! than d, or it did not converge but the crest creep is decaying or negligible (flagged
+//! `converged = false` in the level's history row). A level whose relaxation diverges
+//! counts as failed (`stability::search`).
 
 /// The verdict on one level.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,18 +28,22 @@ pub enum Verdict {
     Failed,
 }
 
-/// `trace` holds the crest displacement magnitude sampled during the relaxation.
-pub fn judge(converged: bool, trace: &[f64], threshold: f64) -> Verdict {
+/// `trace` holds the crest displacement since the level's start, sampled during the
+/// relaxation; `threshold` = d and `creep` = dx·`failure_creep`, both in metres.
+pub fn judge(converged: bool, trace: &[f64], threshold: f64, creep: f64) -> Verdict {
+    let n = trace.len();
+    if trace.iter().any(|&u| u > threshold) {
+        return Verdict::Failed;
+    }
     if converged {
         return Verdict::Stable;
     }
-    let n = trace.len();
-    if n < 2 {
+    if n < 4 {
         return Verdict::Failed;
     }
-    let start = trace[(3 * n) / 4];
-    let end = trace[n - 1];
-    if (end - start).abs() > threshold { Verdict::Failed } else { Verdict::Stable }
+    let (q2, q3) = (trace[n / 2], trace[(3 * n) / 4]);
+    let (last, previous) = (trace[n - 1] - q3, q3 - q2);
+    if last > creep && last >= previous { Verdict::Failed } else { Verdict::Stable }
 }
 
 #[cfg(test)]
@@ -35,11 +51,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn failed_only_when_not_converged_and_still_moving() {
-        let moving: Vec<f64> = (0..100).map(|k| k as f64 * 0.1).collect();
-        let still: Vec<f64> = (0..100).map(|k| 1.0 - (-(k as f64)).exp()).collect();
-        assert_eq!(judge(true, &moving, 1.0), Verdict::Stable);
-        assert_eq!(judge(false, &moving, 1.0), Verdict::Failed);
-        assert_eq!(judge(false, &still, 1.0), Verdict::Stable);
+    fn failed_when_moving_far_or_still_accelerating() {
+        let moving: Vec<f64> = (0..100).map(|k| k as f64 * 0.01).collect();
+        let settling: Vec<f64> = (0..100).map(|k| 0.5 * (1.0 - (-(k as f64) / 10.0).exp())).collect();
+        // Converged but the crest slumped by more than the threshold: failed.
+        assert_eq!(judge(true, &moving, 0.5, 0.05), Verdict::Failed);
+        assert_eq!(judge(true, &moving, 2.0, 0.05), Verdict::Stable);
+        // Not converged, steady creep of 0.25 per quarter: failed.
+        assert_eq!(judge(false, &moving, 2.0, 0.05), Verdict::Failed);
+        // Not converged, decaying creep: stable.
+        assert_eq!(judge(false, &settling, 2.0, 0.05), Verdict::Stable);
+        // Not converged, steady but negligible creep: stable.
+        let slow: Vec<f64> = (0..100).map(|k| k as f64 * 1e-5).collect();
+        assert_eq!(judge(false, &slow, 2.0, 0.05), Verdict::Stable);
     }
 }

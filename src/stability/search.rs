@@ -37,6 +37,10 @@ pub struct Level {
     pub steps: u64,
     pub converged: bool,
     pub stable: bool,
+    /// Unbalanced-force ratio at the end of the relaxation.
+    pub unbalanced_force_ratio: f64,
+    /// Largest crest displacement during the level, from its start (m).
+    pub crest_moved: f64,
     pub monitor_dx: Vec<f64>,
     pub monitor_dy: Vec<f64>,
     pub kinetic_energy: f64,
@@ -113,6 +117,7 @@ fn level(
     let sample_every = (max_steps / 200).max(1);
     let threshold = analysis.failure_displacement * solver.model.dx;
     let start = if has_monitor { solver.monitor_displacement(crest) } else { [0.0; 2] };
+    let creep = analysis.failure_creep * solver.model.dx;
     let outcome = relax::relax_while(
         solver,
         max_steps,
@@ -120,7 +125,7 @@ fn level(
         |s| {
             if has_monitor {
                 let d = s.monitor_displacement(crest);
-                trace.push((d[0] * d[0] + d[1] * d[1]).sqrt());
+                trace.push(((d[0] - start[0]).powi(2) + (d[1] - start[1]).powi(2)).sqrt());
             }
         },
         // A crest that has run away by ten times the failure threshold has failed: stop
@@ -137,7 +142,7 @@ fn level(
     let verdict = if outcome.divergence.is_some() {
         Verdict::Failed
     } else {
-        failure::judge(outcome.converged, &trace, threshold)
+        failure::judge(outcome.converged, &trace, threshold, creep)
     };
     let (t, s) = crack_counts(solver);
     let n = solver.model.monitors.len();
@@ -147,6 +152,8 @@ fn level(
         steps: solver.step - step0,
         converged: outcome.converged,
         stable: verdict == Verdict::Stable,
+        unbalanced_force_ratio: outcome.ratio,
+        crest_moved: trace.iter().copied().fold(0.0, f64::max),
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: solver.kinetic_energy(),

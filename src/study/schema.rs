@@ -497,10 +497,15 @@ pub struct Analysis {
     /// Factor at which the search gives up with status `no_failure`.
     #[serde(default = "default_max_factor")]
     pub max_factor: f64,
-    /// A level fails when the crest displacement over the last `window` steps of a
-    /// non-converged relaxation exceeds this many particle spacings.
+    /// A level fails when the crest moves more than this many particle spacings during
+    /// it, converged or not (`stability::failure`).
     #[serde(default = "default_failure_displacement")]
     pub failure_displacement: f64,
+    /// A non-converged level also fails when the crest moved more than this many
+    /// spacings in the last quarter of the relaxation and no less than in the quarter
+    /// before (still moving, not settling).
+    #[serde(default = "default_failure_creep")]
+    pub failure_creep: f64,
 }
 
 fn default_start() -> f64 {
@@ -516,7 +521,10 @@ fn default_max_factor() -> f64 {
     100.0
 }
 fn default_failure_displacement() -> f64 {
-    1.0
+    0.2
+}
+fn default_failure_creep() -> f64 {
+    0.05
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

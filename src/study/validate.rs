@@ -220,6 +220,7 @@ fn check_analysis(c: &mut Checker, a: &Analysis, s: &Study) {
         );
     }
     c.range("analysis.failure_displacement", a.failure_displacement, B::Open(0.0), B::Free, "d", "spacings");
+    c.range("analysis.failure_creep", a.failure_creep, B::Open(0.0), B::Free, "creep", "spacings");
     match a.method {
         AnalysisMethod::GravityIncrease if s.gravity <= 0.0 => {
             c.fail("analysis.method", "analysis.method gravity_increase needs gravity > 0".into())
