@@ -13,7 +13,7 @@
 //!    dx = 1 m); or
 //! 2. the relaxation did not converge within `run.max_steps` and the crest is still
 //!    moving without slowing down: Δ₄ > dx·`analysis.failure_creep` and
-//!    Δ₄ ≥ Δ₃ (Griffiths & Lane 1999: non-convergence with growing displacement).
+//!    Δ₄ ≥ 0.9·Δ₃ (Griffiths & Lane 1999: non-convergence with growing displacement).
 //!
 //! Otherwise it is **stable**: it converged (unbalanced-force ratio below
 //! `numerics.equilibrium_tolerance` and small kinetic energy) with the crest moving less
@@ -28,6 +28,9 @@ pub enum Verdict {
     Failed,
 }
 
+/// Δ₄ ≥ this·Δ₃ counts as "not slowing down" (a little slack for sampling noise).
+pub const NOT_SLOWING: f64 = 0.9;
+
 /// `trace` holds the crest displacement since the level's start, sampled during the
 /// relaxation; `threshold` = d and `creep` = dx·`failure_creep`, both in metres.
 pub fn judge(converged: bool, trace: &[f64], threshold: f64, creep: f64) -> Verdict {
@@ -41,9 +44,9 @@ pub fn judge(converged: bool, trace: &[f64], threshold: f64, creep: f64) -> Verd
     if n < 4 {
         return Verdict::Failed;
     }
-    let (q2, q3) = (trace[n / 2], trace[(3 * n) / 4]);
-    let (last, previous) = (trace[n - 1] - q3, q3 - q2);
-    if last > creep && last >= previous { Verdict::Failed } else { Verdict::Stable }
+    let k = n / 4;
+    let (last, previous) = (trace[n - 1] - trace[n - 1 - k], trace[n - 1 - k] - trace[n - 1 - 2 * k]);
+    if last > creep && last >= NOT_SLOWING * previous { Verdict::Failed } else { Verdict::Stable }
 }
 
 #[cfg(test)]
