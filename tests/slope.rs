@@ -33,7 +33,7 @@ fn gravity_increase_equals_strength_reduction_for_phi_0() {
 }
 
 /// A cohesionless slope flatter than φ cannot be failed by raising gravity: the search
-/// reports `no_failure` at once (one judged level at max_factor, not a walk up to it).
+/// reports `no_failure` at once (only the first level is judged, no walk up to max_factor).
 #[test]
 fn cohesionless_slope_flatter_than_phi_is_no_failure() {
     let r = run_study(
@@ -48,5 +48,6 @@ fn cohesionless_slope_flatter_than_phi_is_no_failure() {
         ],
     );
     assert_eq!(r.status(), "no_failure", "{}", r.outcome.message());
-    assert!(figure(&r, "levels") <= 3.0, "levels: {}", figure(&r, "levels"));
+    assert!(figure(&r, "levels") <= 1.0, "levels: {}", figure(&r, "levels"));
+    assert_eq!(r.stability.as_ref().and_then(|s| s.sf), Some(10.0));
 }

@@ -11,8 +11,8 @@
 //!    sf_high − sf_low ≤ `tolerance`. SF = sf_low, the last stable factor (Eq. 13).
 //!
 //! A material that raising gravity cannot fail (elastic; or purely frictional, c = 0 and
-//! no tensile strength, whose stress states scale with g) is tested once at
-//! `max_factor` and reported `no_failure` at once instead of stepping there.
+//! no tensile strength, whose stress states scale with g) is reported `no_failure`
+//! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, Verdict};
 use crate::solver::Solver;
@@ -219,15 +219,28 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
             solver,
         );
     }
+    if kind == FactorKind::Gravity && gravity_cannot_fail(solver) {
+        // Its stress states scale with g and so does its strength: stable at `start`,
+        // stable at every factor. (Relaxing at max_factor in one jump only measures how
+        // far the loose surface particles settle, which the displacement criterion can
+        // mistake for a failure.)
+        return result(
+            "no_failure",
+            format!(
+                "stable at the starting factor {} and gravity cannot fail it (no cohesion, no tensile strength): reported at analysis.max_factor = {}",
+                analysis.start, analysis.max_factor
+            ),
+            Some(analysis.max_factor),
+            None,
+            levels,
+            solver,
+        );
+    }
     let mut low = analysis.start;
     let mut low_state = solver.clone();
     let mut failed_state: Option<Solver> = None;
     let mut high = None;
-    let mut f = if kind == FactorKind::Gravity && gravity_cannot_fail(solver) {
-        analysis.max_factor
-    } else {
-        (low + analysis.step).min(analysis.max_factor)
-    };
+    let mut f = (low + analysis.step).min(analysis.max_factor);
     while high.is_none() {
         let (lvl, verdict, diverged) = level(solver, kind, f, analysis, max_steps);
         levels.push(lvl);

@@ -502,8 +502,8 @@ pub struct Analysis {
     #[serde(default = "default_failure_displacement")]
     pub failure_displacement: f64,
     /// A non-converged level also fails when the crest moved more than this many
-    /// spacings in the last quarter of the relaxation and no less than in the quarter
-    /// before (still moving, not settling).
+    /// spacings in the last quarter of the relaxation and at least 0.9 times as much as
+    /// in the quarter before (still moving, not settling).
     #[serde(default = "default_failure_creep")]
     pub failure_creep: f64,
 }
