@@ -11,8 +11,8 @@
 //!    sf_high − sf_low ≤ `tolerance`. SF = sf_low, the last stable factor (Eq. 13).
 //!
 //! A material that raising gravity cannot fail (elastic; or purely frictional, c = 0 and
-//! no tensile strength, whose stress states scale with g) is tested once at
-//! `max_factor` and reported `no_failure` at once instead of stepping there.
+//! no tensile strength, whose stress states scale with g) is reported `no_failure`
+//! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, Verdict};
 use crate::solver::Solver;
@@ -37,6 +37,10 @@ pub struct Level {
     pub steps: u64,
     pub converged: bool,
     pub stable: bool,
+    /// Unbalanced-force ratio at the end of the relaxation.
+    pub unbalanced_force_ratio: f64,
+    /// Largest crest displacement during the level, from its start (m).
+    pub crest_moved: f64,
     pub monitor_dx: Vec<f64>,
     pub monitor_dy: Vec<f64>,
     pub kinetic_energy: f64,
@@ -113,6 +117,7 @@ fn level(
     let sample_every = (max_steps / 200).max(1);
     let threshold = analysis.failure_displacement * solver.model.dx;
     let start = if has_monitor { solver.monitor_displacement(crest) } else { [0.0; 2] };
+    let creep = analysis.failure_creep * solver.model.dx;
     let outcome = relax::relax_while(
         solver,
         max_steps,
@@ -120,7 +125,7 @@ fn level(
         |s| {
             if has_monitor {
                 let d = s.monitor_displacement(crest);
-                trace.push((d[0] * d[0] + d[1] * d[1]).sqrt());
+                trace.push(((d[0] - start[0]).powi(2) + (d[1] - start[1]).powi(2)).sqrt());
             }
         },
         // A crest that has run away by ten times the failure threshold has failed: stop
@@ -137,7 +142,7 @@ fn level(
     let verdict = if outcome.divergence.is_some() {
         Verdict::Failed
     } else {
-        failure::judge(outcome.converged, &trace, threshold)
+        failure::judge(outcome.converged, &trace, threshold, creep)
     };
     let (t, s) = crack_counts(solver);
     let n = solver.model.monitors.len();
@@ -147,6 +152,8 @@ fn level(
         steps: solver.step - step0,
         converged: outcome.converged,
         stable: verdict == Verdict::Stable,
+        unbalanced_force_ratio: outcome.ratio,
+        crest_moved: trace.iter().copied().fold(0.0, f64::max),
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: solver.kinetic_energy(),
@@ -212,15 +219,28 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
             solver,
         );
     }
+    if kind == FactorKind::Gravity && gravity_cannot_fail(solver) {
+        // Its stress states scale with g and so does its strength: stable at `start`,
+        // stable at every factor. (Relaxing at max_factor in one jump only measures how
+        // far the loose surface particles settle, which the displacement criterion can
+        // mistake for a failure.)
+        return result(
+            "no_failure",
+            format!(
+                "stable at the starting factor {} and gravity cannot fail it (no cohesion, no tensile strength): reported at analysis.max_factor = {}",
+                analysis.start, analysis.max_factor
+            ),
+            Some(analysis.max_factor),
+            None,
+            levels,
+            solver,
+        );
+    }
     let mut low = analysis.start;
     let mut low_state = solver.clone();
     let mut failed_state: Option<Solver> = None;
     let mut high = None;
-    let mut f = if kind == FactorKind::Gravity && gravity_cannot_fail(solver) {
-        analysis.max_factor
-    } else {
-        (low + analysis.step).min(analysis.max_factor)
-    };
+    let mut f = (low + analysis.step).min(analysis.max_factor);
     while high.is_none() {
         let (lvl, verdict, diverged) = level(solver, kind, f, analysis, max_steps);
         levels.push(lvl);
