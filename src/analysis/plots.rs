@@ -127,7 +127,7 @@ fn draw_line_chart(path: &Path, labels: Labels, series: &[Series]) -> anyhow::Re
                 .label_font((FONT, 15))
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
+                .position(SeriesLabelPosition::UpperLeft)
                 .draw()
                 .map_err(&err)?;
         }
