@@ -28,16 +28,23 @@ run: {until: {end_time: 1.0}}
 
 const STRETCH: f64 = 40.0;
 
-/// The block without its walls, moving as a whole at (U, V) while stretching in y and
-/// shearing, so that particles break in tension within a few hundred steps.
-fn stretched_box(coupling: &str) -> Solver {
-    let sets = vec![format!("fracture.coupling={coupling}"), "fracture.damaged=contact".to_string()];
-    let loaded = load_study_str(BOX, "momentum-box.yaml", &sets).unwrap_or_else(|e| panic!("{e}"));
+/// The model of a column study with its walls (and monitors) removed: nothing
+/// external acts on the solid.
+fn wall_less_model(yaml: &str, sets: &[String]) -> iksph::solver::Model {
+    let loaded = load_study_str(yaml, "test.yaml", sets).unwrap_or_else(|e| panic!("{e}"));
     let spec = &expand(&loaded).unwrap()[0];
     let mut m = scene::build(&spec.study, spec.seed).expect("scene").model;
     let solids: Vec<usize> = (0..m.particles.len()).filter(|&i| m.particles.kind[i] == Kind::Solid).collect();
     m.particles.permute(&solids);
     m.monitors.clear();
+    m
+}
+
+/// The block without its walls, moving as a whole at (U, V) while stretching in y and
+/// shearing, so that particles break in tension within a few hundred steps.
+fn stretched_box(coupling: &str) -> Solver {
+    let sets = [format!("fracture.coupling={coupling}"), "fracture.damaged=contact".to_string()];
+    let mut m = wall_less_model(BOX, &sets);
     let p = &mut m.particles;
     for i in 0..p.len() {
         let (x, y) = (p.x[i] - 0.1, p.y[i] - 0.1);
@@ -123,13 +130,7 @@ run: {until: {end_time: 1.0}}
 
 fn cut_block(with_fissure: bool) -> Solver {
     let sets = if with_fissure { vec![] } else { vec!["fissures=null".to_string()] };
-    let loaded = load_study_str(CUT_BLOCK, "cut-block.yaml", &sets).unwrap_or_else(|e| panic!("{e}"));
-    let spec = &expand(&loaded).unwrap()[0];
-    let mut m = scene::build(&spec.study, spec.seed).expect("scene").model;
-    let solids: Vec<usize> = (0..m.particles.len()).filter(|&i| m.particles.kind[i] == Kind::Solid).collect();
-    m.particles.permute(&solids);
-    m.monitors.clear();
-    Solver::new(m)
+    Solver::new(wall_less_model(CUT_BLOCK, &sets))
 }
 
 #[test]
