@@ -9,6 +9,11 @@
 # (mean 4 m) and long (mean 8 m) fissures, 3 replicates each. Replicate r of both
 # cases uses the same random draws (common random numbers).
 #
+# Fissure faces keep only frictionless compressive contact, so a block cut out by a
+# fissure that daylights on the face can slide under its own weight: with the
+# gravity-increase failure criterion (crest moving > 0.2 dx during a level) about
+# four of the six runs end `unstable_at_start`, which `summarize` counts as failures.
+#
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3)
 # so that it finishes quickly; for real numbers refine `scene.spacing`,
 # `analysis.tolerance` and `numerics.equilibrium_tolerance`. (The brittle IKSPH
