@@ -5,7 +5,7 @@
 //! Pass A (rates, needs velocities): `continuity`, `stress_rate` (velocity gradient and
 //! the Jaumann Hooke rate), `energy`.
 //! Pass B (forces, needs stresses): `momentum`, `viscosity`, `artificial_stress`,
-//! `walls` (their stress is extrapolated just before pass B).
+//! `walls` (their stress is extrapolated just before pass B), `hourglass`.
 //! Per particle: `eos`, `damping`.
 
 pub mod artificial_stress;
@@ -14,6 +14,7 @@ pub mod damping;
 pub mod energy;
 pub mod eos;
 pub mod fracture;
+pub mod hourglass;
 pub mod momentum;
 pub mod plasticity;
 pub mod stress_rate;

@@ -12,6 +12,7 @@ pub mod specimen;
 use crate::physics::artificial_stress::ArtificialStress;
 use crate::physics::eos::EquationOfState;
 use crate::physics::fracture::FractureCoupling;
+use crate::physics::hourglass::HourglassControl;
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::solver::Model;
 use crate::solver::constitutive::Constitutive;
@@ -132,6 +133,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         cfl: study.numerics.cfl,
         xsph: study.numerics.xsph,
         kernel_correction: study.numerics.kernel_correction,
+        hourglass: (study.numerics.hourglass > 0.0).then_some(HourglassControl { alpha: study.numerics.hourglass }),
         equilibrium_tolerance: study.numerics.equilibrium_tolerance,
         monitors,
         constitutive,

@@ -9,6 +9,7 @@ pub struct Effects {
     pub energy: bool,
     pub viscosity: bool,
     pub artificial_stress: bool,
+    pub hourglass: bool,
     pub walls: bool,
     pub gravity: bool,
     pub damping: bool,
@@ -23,6 +24,7 @@ impl Effects {
             energy: model.eos.needs_energy(),
             viscosity: model.viscosity.is_some(),
             artificial_stress: model.artificial_stress.is_some(),
+            hourglass: model.hourglass.is_some(),
             walls: model.has_walls(),
             gravity: model.gravity > 0.0,
             damping: model.damping != Damping::None,
@@ -72,6 +74,9 @@ impl Effects {
         }
         if model.kernel_correction {
             names.push("kernel_gradient_correction".into());
+        }
+        if self.hourglass {
+            names.push("hourglass_control".into());
         }
         if model.xsph > 0.0 {
             names.push("xsph".into());

@@ -4,6 +4,7 @@ use super::constitutive::Constitutive;
 use crate::physics::artificial_stress::ArtificialStress;
 use crate::physics::eos::EquationOfState;
 use crate::physics::fracture::FractureCoupling;
+use crate::physics::hourglass::HourglassControl;
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::random::fissures::Fissure;
 use crate::sph::{Kernel, Particles};
@@ -35,6 +36,8 @@ pub struct Model {
     pub xsph: f64,
     /// Bonet–Lok correction of the velocity gradient.
     pub kernel_correction: bool,
+    /// Ganzenmüller hourglass control (`None`: off).
+    pub hourglass: Option<HourglassControl>,
     pub equilibrium_tolerance: f64,
     pub monitors: Vec<MonitorPoint>,
     pub constitutive: Constitutive,

@@ -7,7 +7,9 @@
 
 use super::Model;
 use crate::physics::{
-    continuity, energy, eos, momentum,
+    continuity, energy, eos,
+    hourglass::{self, DeformationGradient},
+    momentum,
     stress_rate::{self, VelocityGradient},
     walls::{self, WallStress},
 };
@@ -219,6 +221,65 @@ fn correction_matrices(model: &Model, nl: &NeighbourList, cuts: &[bool]) -> Vec<
         .collect()
 }
 
+/// The deformation gradients F_i of the hourglass control (physics::hourglass), over
+/// the intact pairs to solid and fixed-wall neighbours, with the reference kernel
+/// gradient at the reference separation; identity for walls.
+fn deformation_gradients(model: &Model, nl: &NeighbourList, cuts: &[bool]) -> Vec<VelocityGradient> {
+    let p = &model.particles;
+    let kernel = model.kernel;
+    let support2 = kernel.support() * kernel.support();
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            if p.kind[i] != Kind::Solid {
+                return VelocityGradient { xx: 1.0, yy: 1.0, ..Default::default() };
+            }
+            let mut d = DeformationGradient::default();
+            for k in nl.offsets[i]..nl.offsets[i + 1] {
+                let j = nl.indices[k] as usize;
+                if (p.kind[j] != Kind::Solid && !is_fixed_wall(model, j))
+                    || pair_mode(model, cuts, k, i, j) != PairMode::Full
+                {
+                    continue;
+                }
+                let big = [p.x_ref[i] - p.x_ref[j], p.y_ref[i] - p.y_ref[j]];
+                let r2 = big[0] * big[0] + big[1] * big[1];
+                if r2 >= support2 {
+                    continue;
+                }
+                let f = kernel.grad_factor(r2.sqrt());
+                let vol = p.mass[j] / p.rho0[j];
+                d.add(vol, [p.x[i] - p.x[j], p.y[i] - p.y[j]], big, [f * big[0], f * big[1]]);
+            }
+            d.finish()
+        })
+        .collect()
+}
+
+/// The hourglass-control acceleration of solid i from solid j (physics::hourglass).
+#[inline]
+fn hourglass_acceleration(
+    model: &Model,
+    hg: &hourglass::HourglassControl,
+    fs: &[VelocityGradient],
+    i: usize,
+    j: usize,
+) -> [f64; 2] {
+    let p = &model.particles;
+    let big = [p.x_ref[j] - p.x_ref[i], p.y_ref[j] - p.y_ref[i]];
+    let r0 = (big[0] * big[0] + big[1] * big[1]).sqrt();
+    if r0 >= model.kernel.support() {
+        return [0.0; 2];
+    }
+    let side = |k: usize| hourglass::Side {
+        f: &fs[k],
+        volume: p.mass[k] / p.rho0[k],
+        youngs: hourglass::youngs_modulus(p.bulk[k], p.shear[k]),
+    };
+    let f = hg.pair_force(side(i), side(j), [p.x[j] - p.x[i], p.y[j] - p.y[i]], big, model.kernel.w(r0));
+    [f[0] / p.mass[i], f[1] / p.mass[i]]
+}
+
 /// Extrapolates the solid stress onto every wall particle (see `physics::walls`), and
 /// sets the wall density from its pressure.
 pub fn wall_stress(model: &mut Model, nl: &NeighbourList) {
@@ -276,11 +337,13 @@ pub fn wall_stress(model: &mut Model, nl: &NeighbourList) {
 }
 
 /// Per-particle quantities pass B reads for every neighbour: σ/ρ², the artificial
-/// stress tensor R, and the kernel-correction matrices C (empty without correction).
+/// stress tensor R, the kernel-correction matrices C (empty without correction) and the
+/// hourglass control's deformation gradients F (empty without it).
 pub struct PairInputs {
     pub s_over_rho2: Vec<[f64; 3]>,
     pub art: Vec<[f64; 3]>,
     pub correction: Vec<VelocityGradient>,
+    pub deformation: Vec<VelocityGradient>,
 }
 
 pub fn pair_inputs(model: &Model, nl: &NeighbourList, cuts: &[bool]) -> PairInputs {
@@ -291,7 +354,8 @@ pub fn pair_inputs(model: &Model, nl: &NeighbourList, cuts: &[bool]) -> PairInpu
         None => Vec::new(),
     };
     let correction = if model.kernel_correction { correction_matrices(model, nl, cuts) } else { Vec::new() };
-    PairInputs { s_over_rho2, art, correction }
+    let deformation = if model.hourglass.is_some() { deformation_gradients(model, nl, cuts) } else { Vec::new() };
+    PairInputs { s_over_rho2, art, correction, deformation }
 }
 
 /// Pass B: acceleration of every solid particle (internal forces, external tractions
@@ -417,6 +481,11 @@ fn pair_acceleration(
         fx += cx;
         fy += cy;
     }
+    if let (Some(hg), PairMode::Full, Kind::Solid) = (&model.hourglass, mode, p.kind[j]) {
+        let [hx, hy] = hourglass_acceleration(model, hg, &inputs.deformation, i, j);
+        fx += hx;
+        fy += hy;
+    }
     let n = p.normal[j];
     if p.kind[j] == Kind::Wall && (n[0] != 0.0 || n[1] != 0.0) {
         let fnorm = fx * n[0] + fy * n[1];
@@ -519,6 +588,60 @@ mod tests {
         }
         assert!(scale > 0.0);
         assert!((kinetic + stress).abs() < 1e-10 * scale, "Σ m a·v = {kinetic}, Σ V σ:L̃ = {stress} (of {scale})");
+    }
+
+    /// The hourglass control in the assembled pass B: over a body without walls (the
+    /// jittered plate, x ≠ X) Σ m_i a_i = 0 to round-off, and for a linear deformation
+    /// x = A·X + c of the whole body it changes no acceleration.
+    #[test]
+    fn hourglass_conserves_momentum_and_vanishes_for_linear_fields() {
+        let (mut model, _) = corrected_plate();
+        model.kernel_correction = false;
+        model.hourglass = Some(hourglass::HourglassControl { alpha: 5.0 });
+        let p = &mut model.particles;
+        for i in 0..p.len() {
+            p.kind[i] = Kind::Solid;
+        }
+        let sound = vec![1.0; p.len()];
+        let solve = |model: &Model| {
+            let p = &model.particles;
+            let nl = NeighbourList::build(&p.x, &p.y, model.kernel.support(), 0.25 * model.dx);
+            let inputs = pair_inputs(model, &nl, &[]);
+            assert_eq!(inputs.deformation.len(), if model.hourglass.is_some() { p.len() } else { 0 });
+            let mut acc = vec![[0.0; 2]; p.len()];
+            accelerations(model, &nl, &[], &inputs, &sound, &mut acc);
+            acc
+        };
+        let acc = solve(&model);
+        let mut off = model.clone();
+        off.hourglass = None;
+        let acc_off = solve(&off);
+        let p = &model.particles;
+        let (mut fx, mut fy, mut scale) = (0.0, 0.0, 0.0);
+        for i in 0..p.len() {
+            let (hx, hy) = (acc[i][0] - acc_off[i][0], acc[i][1] - acc_off[i][1]);
+            fx += p.mass[i] * acc[i][0];
+            fy += p.mass[i] * acc[i][1];
+            scale += p.mass[i] * (hx.abs() + hy.abs());
+        }
+        assert!(scale > 0.0, "the hourglass force acts on the jittered cloud");
+        assert!(fx.abs() < 1e-12 * scale && fy.abs() < 1e-12 * scale, "Σ m a = ({fx}, {fy}) of {scale}");
+        // Linear: stretch, shear and a rotation of the reference positions.
+        let (c, s) = (0.2f64.cos(), 0.2f64.sin());
+        let mut lin = model.clone();
+        let q = &mut lin.particles;
+        for i in 0..q.len() {
+            let (u, v) = (1.03 * q.x_ref[i] + 0.05 * q.y_ref[i], -0.02 * q.x_ref[i] + 0.98 * q.y_ref[i]);
+            q.x[i] = c * u - s * v + 0.01;
+            q.y[i] = s * u + c * v;
+        }
+        let acc = solve(&lin);
+        lin.hourglass = None;
+        let acc_off = solve(&lin);
+        for i in 0..acc.len() {
+            let d = (acc[i][0] - acc_off[i][0]).abs() + (acc[i][1] - acc_off[i][1]).abs();
+            assert!(d < 1e-9 * scale / p.mass[i], "particle {i}: hourglass acceleration {d}");
+        }
     }
 
     /// Without the correction, the power does not balance to round-off on the jittered

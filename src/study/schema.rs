@@ -263,6 +263,11 @@ pub struct Numerics {
     /// stress does exactly the work of the corrected strain rate (solver::passes). Off
     /// by default (the other validated cases were calibrated without it).
     pub kernel_correction: bool,
+    /// Hourglass control coefficient α (Ganzenmüller 2015, physics::hourglass): a pair
+    /// spring against the part of the displacement that the particles' deformation
+    /// gradients do not predict (zero-energy modes of particle integration). 0 (the
+    /// default) switches it off.
+    pub hourglass: f64,
     pub damping: Damping,
     /// Equilibrium when the unbalanced-force ratio falls below this.
     pub equilibrium_tolerance: f64,
@@ -278,6 +283,7 @@ impl Default for Numerics {
             artificial_stress_exponent: 4.0,
             xsph: 0.5,
             kernel_correction: false,
+            hourglass: 0.0,
             damping: Damping::Adaptive,
             equilibrium_tolerance: 1e-4,
         }
