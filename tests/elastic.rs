@@ -55,11 +55,10 @@ fn thread_count_does_not_change_results() {
 }
 
 /// Gray et al. (2001) plate: over at least two periods, intact with artificial stress on,
-/// energy drift bounded, and the period near 0.254 s. KNOWN GAP (README, "Oscillating
-/// plate"): our SPH plate is too soft in bending, 0.30–0.33 s at dx = 4–2 mm (PySPH's
-/// own example gives 0.29 s); the issue's 5% target is not met, so this asserts the
-/// band [0.24, 0.343] s, which still catches a wrong modulus (a factor 2 either way
-/// moves the period by a factor √2: 0.22 or 0.45 s) or a clamp that lets go.
+/// energy drift bounded, and the period within 5% of 0.254 s. Without hourglass control
+/// the SPH plate is too soft in bending (0.30–0.31 s at dx = 4–2 mm, README "Known
+/// gaps"); the shipped study's `hourglass: 1.25` gives 0.2454 s here (−3.4%) and
+/// 0.2629 s at dx = 2 mm (+3.5%).
 #[test]
 fn oscillating_plate_period() {
     // Small amplitude (V_f = 0.01): the 0.254 s reference is linear beam theory; at
@@ -68,7 +67,7 @@ fn oscillating_plate_period() {
     assert_eq!(r.outcome.status(), "ok", "{}", r.outcome.message());
     let period = figure(&r, "period");
     assert!(figure(&r, "periods_observed") >= 2.0);
-    assert!((0.24..0.343).contains(&period), "period {period:.4} s vs 0.254 s");
+    assert!((period - 0.254).abs() < 0.05 * 0.254, "period {period:.4} s vs 0.254 s ± 5%");
     assert_eq!(r.figures["intact"], serde_json::Value::Bool(true));
     let drift = figure(&r, "energy_drift_max");
     assert!(drift.abs() < 0.25, "energy drift {drift}");

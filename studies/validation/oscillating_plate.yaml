@@ -1,6 +1,10 @@
 # Gray, Monaghan & Swift (2001) cantilever plate: L = 0.2 m, H = 0.02 m, E = 2 MPa,
 # rho = 1000 kg/m3, nu = 0.3975, first bending mode with tip speed 0.05 c0.
 # Expected period 0.254 s; the plate stays intact with artificial stress on.
+# Hourglass control alpha = 1.25 (Ganzenmueller 2015) brings the small-amplitude
+# (tip_velocity_ratio 0.01) period to -3.4% at dx 4 mm and +3.5% at dx 2 mm; without it
+# the plate is 18-22% too soft (README, Known gaps). Artificial viscosity alpha 0.1,
+# beta 0 (instead of 1, 1) does not change the period but loses less energy.
 name: oscillating-plate
 seed: 1
 scene:
@@ -21,8 +25,9 @@ gravity: 0.0
 numerics:
   kernel: cubic_spline
   cfl: 0.25
-  artificial_viscosity: {alpha: 1.0, beta: 1.0}
+  artificial_viscosity: {alpha: 0.1, beta: 0.0}
   artificial_stress: 0.3
+  hourglass: 1.25
   damping: none
 run:
   until: {end_time: 0.8}
