@@ -32,6 +32,9 @@ pub struct Solver {
     /// Net acceleration (internal + gravity) of each particle at the current state.
     pub acc: Vec<[f64; 2]>,
     rates: Vec<Rate>,
+    /// Pass B's per-particle inputs at the current positions and stresses (they do not
+    /// depend on velocities), kept for `wall_force`.
+    inputs: passes::PairInputs,
     sound_speed: Vec<f64>,
     /// Current damping coefficient c (1/s).
     pub damping_coefficient: f64,
@@ -98,6 +101,7 @@ impl Solver {
             dt: 0.0,
             acc: vec![[0.0; 2]; n],
             rates: vec![[0.0; 7]; n],
+            inputs: passes::PairInputs::default(),
             sound_speed,
             damping_coefficient: 0.0,
             relax_ref: None,
@@ -121,8 +125,8 @@ impl Solver {
         if self.effects.walls {
             passes::wall_stress(&mut self.model, &self.nl);
         }
-        let inputs = passes::pair_inputs(&self.model, &self.nl, &self.cuts);
-        passes::accelerations(&self.model, &self.nl, &self.cuts, &inputs, &self.sound_speed, &mut self.acc);
+        self.inputs = passes::pair_inputs(&self.model, &self.nl, &self.cuts);
+        passes::accelerations(&self.model, &self.nl, &self.cuts, &self.inputs, &self.sound_speed, &mut self.acc);
         self.pair_visits += self.nl.pairs() as u64;
     }
 
@@ -338,7 +342,7 @@ impl Solver {
 
     /// Force (per unit thickness) that the walls selected by `select` exert on the solid.
     pub fn wall_force(&self, select: impl Fn(usize) -> bool + Sync) -> [f64; 2] {
-        passes::wall_force(&self.model, &self.nl, &self.cuts, &self.sound_speed, select)
+        passes::wall_force(&self.model, &self.nl, &self.cuts, &self.inputs, &self.sound_speed, select)
     }
 
     /// The pairs (i, j), i < j, within the kernel support that interact as intact

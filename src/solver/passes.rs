@@ -339,6 +339,7 @@ pub fn wall_stress(model: &mut Model, nl: &NeighbourList) {
 /// Per-particle quantities pass B reads for every neighbour: σ/ρ², the artificial
 /// stress tensor R, the kernel-correction matrices C (empty without correction) and the
 /// hourglass control's deformation gradients F (empty without it).
+#[derive(Clone, Default)]
 pub struct PairInputs {
     pub s_over_rho2: Vec<[f64; 3]>,
     pub art: Vec<[f64; 3]>,
@@ -390,15 +391,16 @@ pub fn accelerations(
 }
 
 /// Total force (per unit thickness) that the wall particles selected by `select` exert
-/// on the solid: Σ_i m_i Σ_{j selected} a_ij. Used for platen reactions.
+/// on the solid: Σ_i m_i Σ_{j selected} a_ij. Used for platen reactions. `inputs` are
+/// those of the current positions and stresses (the solver keeps them from pass B).
 pub fn wall_force(
     model: &Model,
     nl: &NeighbourList,
     cuts: &[bool],
+    inputs: &PairInputs,
     sound_speed: &[f64],
     select: impl Fn(usize) -> bool + Sync,
 ) -> [f64; 2] {
-    let inputs = pair_inputs(model, nl, cuts);
     let p = &model.particles;
     let per: Vec<[f64; 2]> = (0..p.len())
         .into_par_iter()
@@ -410,7 +412,7 @@ pub fn wall_force(
             for k in nl.offsets[i]..nl.offsets[i + 1] {
                 let j = nl.indices[k] as usize;
                 if p.kind[j] == Kind::Wall && select(j) {
-                    let a = pair_acceleration(model, cuts, &inputs, sound_speed, i, j, k);
+                    let a = pair_acceleration(model, cuts, inputs, sound_speed, i, j, k);
                     f[0] += p.mass[i] * a[0];
                     f[1] += p.mass[i] * a[1];
                 }
