@@ -48,23 +48,9 @@ pub fn plate(particles: usize, steps: u64) -> anyhow::Result<Value> {
     let study = plate_study(particles);
     let scene = crate::scene::build(&study, study.seed)?;
     let mut solver = Solver::new(scene.model);
-    solver.end_relaxation();
-    solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
-    let pairs_before = solver.pair_visits;
-    let builds_before = solver.nl.builds;
-    let cpu_before = process_cpu_seconds();
-    let started = Instant::now();
-    for _ in 0..steps {
-        solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
-    }
-    let secs = started.elapsed().as_secs_f64();
-    let cpu = match (cpu_before, process_cpu_seconds()) {
-        (Some(a), Some(b)) => Some(b - a),
-        _ => None,
-    };
+    let Timing { secs, cpu, pair_visits, builds } = time_steps(&mut solver, steps)?;
     let n = solver.model.particles.len();
     let n_solid = solver.model.particles.count(crate::sph::Kind::Solid);
-    let pair_visits = solver.pair_visits - pairs_before;
     Ok(json!({
         "case": "oscillating_plate",
         "particles": n,
@@ -79,7 +65,7 @@ pub fn plate(particles: usize, steps: u64) -> anyhow::Result<Value> {
         "cpu_seconds_per_step": cpu.map(|c| c / steps as f64),
         "ns_per_particle_step": secs * 1e9 / (steps as f64 * n as f64),
         "neighbour_pairs": solver.nl.pairs(),
-        "neighbour_builds": solver.nl.builds - builds_before,
+        "neighbour_builds": builds,
         "pair_interactions_per_second": pair_visits as f64 / secs,
     }))
 }
@@ -121,14 +107,8 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
         let spec = crate::study::expand(&loaded)?.remove(0);
         let scene = crate::scene::build(&spec.study, spec.seed)?;
         let mut solver = Solver::new(scene.model);
-        solver.end_relaxation();
-        solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
-        let (started, cpu0) = (Instant::now(), process_cpu_seconds());
-        for _ in 0..steps {
-            solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
-        }
-        let secs = started.elapsed().as_secs_f64();
-        let cpu = process_cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) / steps as f64);
+        let Timing { secs, cpu, .. } = time_steps(&mut solver, steps)?;
+        let cpu = cpu.map(|c| c / steps as f64);
         let n = solver.model.particles.len();
         out.insert(
             name.into(),
@@ -149,6 +129,28 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
     out.insert("brittle_over_elastic".into(), json!(brittle / elastic));
     out.insert("full_over_elastic".into(), json!(full / elastic));
     Ok(Value::Object(out))
+}
+
+/// What the timed steps cost: wall and CPU seconds, pair visits, neighbour rebuilds.
+struct Timing {
+    secs: f64,
+    cpu: Option<f64>,
+    pair_visits: u64,
+    builds: u64,
+}
+
+/// One undamped warm-up step, then `steps` timed ones.
+fn time_steps(solver: &mut Solver, steps: u64) -> anyhow::Result<Timing> {
+    solver.end_relaxation();
+    solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
+    let (pairs, builds) = (solver.pair_visits, solver.nl.builds);
+    let (started, cpu_before) = (Instant::now(), process_cpu_seconds());
+    for _ in 0..steps {
+        solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
+    }
+    let secs = started.elapsed().as_secs_f64();
+    let cpu = process_cpu_seconds().zip(cpu_before).map(|(b, a)| b - a);
+    Ok(Timing { secs, cpu, pair_visits: solver.pair_visits - pairs, builds: solver.nl.builds - builds })
 }
 
 /// CPU time (user + system) of this process so far, from /proc/self/stat (Linux; None
