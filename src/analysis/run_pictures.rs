@@ -68,24 +68,22 @@ pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<Str
         plots::line_chart(&out.join("levels.png"), Labels { title: &title, x: "factor", y: &y }, &series)?;
         wrote.push("levels.png".to_string());
     }
-    let crack_columns =
-        (r.history.column("time"), r.history.column("cracks_tensile"), r.history.column("cracks_shear"));
-    if let (true, Some(t), Some(ct), Some(cs)) =
-        (model.fracture.is_some() && r.stability.is_none(), crack_columns.0, crack_columns.1, crack_columns.2)
+    if model.fracture.is_some()
+        && r.stability.is_none()
+        && let (Some(t), Some(ct), Some(cs)) =
+            (r.history.column("time"), r.history.column("cracks_tensile"), r.history.column("cracks_shear"))
     {
-        {
-            let line = |c: &[f64], label: &str, color| Series {
-                label: label.into(),
-                points: t.iter().zip(c).map(|(&t, &c)| (t, c)).collect(),
-                color,
-                markers: false,
-                line: true,
-            };
-            let series = [line(ct, "tensile", TENSILE), line(cs, "shear", SHEAR)];
-            let title = format!("{}: crack counts", study.name);
-            plots::line_chart(&out.join("cracks.png"), Labels { title: &title, x: "time (s)", y: "cracks" }, &series)?;
-            wrote.push("cracks.png".to_string());
-        }
+        let line = |c: &[f64], label: &str, color| Series {
+            label: label.into(),
+            points: t.iter().zip(c).map(|(&t, &c)| (t, c)).collect(),
+            color,
+            markers: false,
+            line: true,
+        };
+        let series = [line(ct, "tensile", TENSILE), line(cs, "shear", SHEAR)];
+        let title = format!("{}: crack counts", study.name);
+        plots::line_chart(&out.join("cracks.png"), Labels { title: &title, x: "time (s)", y: "cracks" }, &series)?;
+        wrote.push("cracks.png".to_string());
     }
     if let (Scene::Plate(_), Some(t)) = (&study.scene, r.history.column("time")) {
         let mut series = Vec::new();
