@@ -91,3 +91,23 @@ fn bad_override_names_the_set_argument() {
     assert_eq!(code, 2);
     assert!(err.contains("--set") && err.contains("material.poisson_ratio"), "{err}");
 }
+
+#[test]
+fn nonlocal_length_below_two_spacings_names_key_line_and_range() {
+    let yaml = "name: t
+seed: 1
+scene: {kind: specimen, width: 0.05, height: 0.05, spacing: 0.005, strain_rate: 1.0, max_strain: 0.001}
+material: {model: brittle, density: 2500, youngs_modulus: 1.0e10, poisson_ratio: 0.2, tensile_strength: 8.0e6, cohesion: 2.5e6, friction_angle: 35}
+gravity: 0
+fracture:
+  coupling: pairwise
+  nonlocal_length: 0.004
+";
+    let (code, err) = run_with(yaml, &[]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("fracture.nonlocal_length = 0.004 is out of range: allowed 0.01 ≤ ℓ ≤ 10000 m")
+            && err.contains(":8"),
+        "{err}"
+    );
+}

@@ -16,6 +16,7 @@ pub mod eos;
 pub mod fracture;
 pub mod hourglass;
 pub mod momentum;
+pub mod nonlocal_strength;
 pub mod plasticity;
 pub mod stress_rate;
 pub mod viscosity;

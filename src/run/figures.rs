@@ -9,7 +9,7 @@ use serde_json::{Map, Value, json};
 
 /// Extra history columns recorded every output interval: energies, crack counts, and
 /// for a specimen the axial strain and stress (platen force per unit width,
-/// compression positive, the mean of both platens).
+/// compression positive, the mean of both platens; negative in a tensile test).
 pub fn row(study: &Study, solver: &Solver) -> Vec<(&'static str, f64)> {
     let se = solver.strain_energy();
     let (t, s, _) = crate::run::crack_counts(&solver.model.particles);
@@ -23,7 +23,7 @@ pub fn row(study: &Study, solver: &Solver) -> Vec<(&'static str, f64)> {
         let normal = &solver.model.particles.normal;
         let top = solver.wall_force(|j| normal[j] == specimen::TOP_PLATEN);
         let bottom = solver.wall_force(|j| normal[j] == specimen::BOTTOM_PLATEN);
-        row.push(("axial_strain", sp.strain_rate * solver.time));
+        row.push(("axial_strain", specimen::load_sign(sp) * sp.strain_rate * solver.time));
         row.push(("axial_stress", 0.5 * (bottom[1] - top[1]) / sp.width));
     }
     row
@@ -57,12 +57,15 @@ pub fn compute(study: &Study, solver: &Solver, history: &History, body: &Body) -
             }
             f.insert("intact".into(), json!(plate_intact(solver)));
         }
-        Scene::Specimen(_) => {
+        Scene::Specimen(sp) => {
+            // Peak and final stress in the loading sense (a tensile peak is positive).
+            let sign = specimen::load_sign(sp);
             if let (Some(e), Some(s)) = (history.column("axial_strain"), history.column("axial_stress")) {
-                let (k, peak) = s.iter().enumerate().fold((0, f64::MIN), |a, (k, &v)| if v > a.1 { (k, v) } else { a });
+                let (k, peak) =
+                    s.iter().enumerate().fold((0, f64::MIN), |a, (k, &v)| if sign * v > a.1 { (k, sign * v) } else { a });
                 f.insert("peak_stress".into(), json!(peak));
-                f.insert("strain_at_peak".into(), json!(e.get(k)));
-                f.insert("final_stress".into(), json!(s.last()));
+                f.insert("strain_at_peak".into(), json!(e.get(k).map(|e| sign * e)));
+                f.insert("final_stress".into(), json!(s.last().map(|s| sign * s)));
             }
             if let (Some(c), Some(phi)) = (study.material.cohesion, study.material.friction_angle) {
                 let phi = phi.to_radians();

@@ -126,7 +126,7 @@ pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
                 let row = figures::row(study, s);
                 relax::record(s, &mut history, &row);
                 let get = |name: &str| row.iter().find(|(n, _)| *n == name).map_or(0.0, |r| r.1);
-                let stress = get("axial_stress");
+                let stress = crate::scene::specimen::load_sign(sp) * get("axial_stress");
                 peak = peak.max(stress);
                 // Only a broken specimen has failed: early load oscillations do not count.
                 let broken = get("cracks_tensile") + get("cracks_shear") > 0.0;

@@ -98,7 +98,11 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         MaterialModel::MohrCoulomb => Constitutive::MohrCoulomb,
     };
     let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty()).then(|| {
-        let f = study.fracture.unwrap_or(Fracture { coupling: DEFAULT_COUPLING, damaged: DamagedContact::Contact });
+        let f = study.fracture.unwrap_or(Fracture {
+            coupling: DEFAULT_COUPLING,
+            damaged: DamagedContact::Contact,
+            nonlocal_length: None,
+        });
         FractureCoupling { coupling: f.coupling, damaged: f.damaged }
     });
     let eos = match study.material.eos {
@@ -140,6 +144,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         material_limits: true,
         strength_factor: 1.0,
         fracture,
+        nonlocal_length: study.fracture.and_then(|f| f.nonlocal_length),
         fissures,
         heterogeneous: study.heterogeneity.is_some(),
         external,

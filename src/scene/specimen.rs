@@ -6,13 +6,20 @@
 //! homogeneous specimen fails at the Mohr–Coulomb UCS rather than at a higher,
 //! end-constrained load. An optional confining pressure acts on the free sides as a
 //! traction on the outermost particle columns, with the specimen pre-stressed to it.
+//!
+//! Under `load: tension` the platens move apart at the same speed. They are the same
+//! roller walls: they carry the solid's stress extrapolated onto them, tension
+//! included, so they pull on the end rows (bonded normally, free to slide sideways:
+//! uniaxial tension). The solid starts with the platens' homogeneous velocity field
+//! v_y = ε̇(y − H/2), so no start-up wave runs through the specimen (a tensile test
+//! ends at a strain of ~1e-4, a few wave transits, where that wave would still ring).
 
 use super::lattice::fill_rect;
 use super::material::Elastic;
 use super::{Body, Geometry, wall_layers};
 use crate::solver::model::MonitorPoint;
 use crate::sph::{Kind, Particles};
-use crate::study::schema::SpecimenScene;
+use crate::study::schema::{SpecimenLoad, SpecimenScene};
 
 /// Normals that identify the platens' wall particles.
 pub const TOP_PLATEN: [f64; 2] = [0.0, -1.0];
@@ -32,10 +39,15 @@ pub fn build(s: &SpecimenScene, material: &Elastic, support: f64) -> Geometry {
     let n_bottom =
         fill_rect(&mut p, Kind::Wall, (-over, w + over), (-t, 0.0), dx, material, BOTTOM_PLATEN, |_, _| true);
     let n_top = fill_rect(&mut p, Kind::Wall, (-over, w + over), (h, h + t), dx, material, TOP_PLATEN, |_, _| true);
-    let v = 0.5 * s.strain_rate * h;
+    let v = 0.5 * s.strain_rate * h * load_sign(s);
     let n = p.len();
     for i in n - n_top - n_bottom..n {
         p.vy[i] = if p.normal[i] == TOP_PLATEN { -v } else { v };
+    }
+    if s.load == SpecimenLoad::Tension {
+        for i in 0..n - n_top - n_bottom {
+            p.vy[i] = -v * (2.0 * p.y[i] / h - 1.0);
+        }
     }
     if s.confining_pressure > 0.0 {
         for i in 0..p.len() {
@@ -52,6 +64,15 @@ pub fn build(s: &SpecimenScene, material: &Elastic, support: f64) -> Geometry {
         body: Body { x0: 0.0, y0: 0.0, x1: w, y1: h },
         monitors: vec![MonitorPoint { name: "top".into(), particle: top }],
         body_length: h,
+    }
+}
+
+/// +1 in compression, −1 in tension: the axial stress and strain are compression
+/// positive, and times this sign positive in the loading sense.
+pub fn load_sign(s: &SpecimenScene) -> f64 {
+    match s.load {
+        SpecimenLoad::Compression => 1.0,
+        SpecimenLoad::Tension => -1.0,
     }
 }
 

@@ -50,7 +50,6 @@ pub fn correct(
     p_shift: &mut f64,
     xi: f64,
 ) -> Option<Failure> {
-    let part = &model.particles;
     if xi == 0.0 {
         // Damaged: no deviator, no tension (see physics::fracture, "What a damaged particle keeps").
         *txx = 0.0;
@@ -68,6 +67,7 @@ pub fn correct(
     match model.constitutive {
         Constitutive::Elastic => None,
         Constitutive::MohrCoulomb => {
+            let part = &model.particles;
             let (c, phi, psi, st) = reduced(part, i, model.strength_factor);
             let dp = DruckerPrager::matched(c, phi, psi, st);
             let (s, dl) = dp.return_map(part.bulk[i], part.shear[i], [p[0], *txx, *tyy, *txy]);
@@ -80,12 +80,18 @@ pub fn correct(
             }
             None
         }
-        Constitutive::Brittle => {
-            let (c, phi, _, st) = reduced(part, i, model.strength_factor);
-            let stress = [*txx - p[0], *tyy - p[0], *txy, -*txx - *tyy - p[0]];
-            fracture::criterion(stress, &Strength { tensile: st, cohesion: c, friction: phi })
-        }
+        // A nonlocal strength judges the averaged stress once every particle is
+        // updated (solver::nonlocal).
+        Constitutive::Brittle if model.nonlocal_length.is_some() => None,
+        Constitutive::Brittle => brittle_failure(model, i, [*txx - p[0], *tyy - p[0], *txy, -*txx - *tyy - p[0]]),
     }
+}
+
+/// Eq. 8–9 for particle i's (reduced) strength on `stress` (its own, or averaged).
+#[inline]
+pub fn brittle_failure(model: &Model, i: usize, stress: [f64; 4]) -> Option<Failure> {
+    let (c, phi, _, st) = reduced(&model.particles, i, model.strength_factor);
+    fracture::criterion(stress, &Strength { tensile: st, cohesion: c, friction: phi })
 }
 
 /// Marks particle i as failed.

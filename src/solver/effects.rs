@@ -16,6 +16,8 @@ pub struct Effects {
     pub constitutive: Option<&'static str>,
     pub fissures: bool,
     pub heterogeneity: bool,
+    /// Eq. 8–9 on the stress averaged over ℓ (`physics::nonlocal_strength`).
+    pub nonlocal_strength: bool,
 }
 
 impl Effects {
@@ -31,6 +33,8 @@ impl Effects {
             constitutive: model.constitutive.name(),
             fissures: !model.fissures.is_empty(),
             heterogeneity: model.heterogeneous,
+            nonlocal_strength: model.nonlocal_length.is_some()
+                && model.constitutive == super::constitutive::Constitutive::Brittle,
         }
     }
 
@@ -46,6 +50,9 @@ impl Effects {
         }
         if let Some(c) = self.constitutive {
             names.push(c.into());
+        }
+        if self.nonlocal_strength {
+            names.push("nonlocal_strength".into());
         }
         if let Some(f) = &model.fracture {
             names.push(format!(

@@ -11,6 +11,7 @@
 use super::checks::{self, Divergence};
 use super::constitutive;
 use super::cuts;
+use super::nonlocal::NonlocalNeighbours;
 use super::passes::{self, Rate};
 use super::{Effects, Model, timestep};
 use crate::physics::damping;
@@ -26,6 +27,8 @@ pub struct Solver {
     /// Pair flags parallel to `nl.indices`: cut by a fissure (empty without fissures).
     cuts: Vec<bool>,
     near_fissures: Vec<Vec<u32>>,
+    /// The nonlocal strength's averaging neighbours (only when asked for).
+    nonlocal: Option<NonlocalNeighbours>,
     pub time: f64,
     pub step: u64,
     pub dt: f64,
@@ -90,8 +93,10 @@ impl Solver {
         } else {
             cuts::pair_cuts(&nl, &model.particles, &near_fissures, &model.fissures)
         };
+        let nonlocal = NonlocalNeighbours::of(&model, skin);
         let mut solver = Solver {
             model,
+            nonlocal,
             effects,
             nl,
             cuts,
@@ -211,8 +216,13 @@ impl Solver {
         self.update_state(dt);
 
         self.drift(dt);
-        if self.nl.update(&self.model.particles.x, &self.model.particles.y) && !self.model.fissures.is_empty() {
-            self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
+        if self.nl.update(&self.model.particles.x, &self.model.particles.y) {
+            if !self.model.fissures.is_empty() {
+                self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
+            }
+            if let Some(n) = &mut self.nonlocal {
+                n.rebuild(&self.model);
+            }
         }
         self.evaluate_forces();
         self.kick(half);
@@ -238,7 +248,8 @@ impl Solver {
     }
 
     /// ρ, τ, e from the pass-A rates, the equation of state, then the material's
-    /// correction (plastic return or fracture check). Failures found in parallel are
+    /// correction (plastic return or fracture check; a nonlocal strength is judged after
+    /// the loop, on the averaged stress of the updated state). Failures found in parallel are
     /// applied afterwards in index order.
     fn update_state(&mut self, dt: f64) {
         let eos = self.model.eos;
@@ -280,6 +291,11 @@ impl Solver {
             p.p_shift[i] = u.shift;
             if let Some(f) = u.failure {
                 constitutive::mark_failed(p, i, f, time, factor);
+            }
+        }
+        if let Some(n) = &self.nonlocal {
+            for (i, f) in n.failures(&self.model) {
+                constitutive::mark_failed(&mut self.model.particles, i, f, time, factor);
             }
         }
     }

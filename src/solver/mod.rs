@@ -8,6 +8,7 @@ pub mod effects;
 pub mod history;
 pub mod integrator;
 pub mod model;
+pub mod nonlocal;
 pub mod passes;
 pub mod relax;
 pub mod timestep;

@@ -47,6 +47,9 @@ pub struct Model {
     pub strength_factor: f64,
     /// The ξ coupling; `None` when nothing can break (no brittle material, no fissures).
     pub fracture: Option<FractureCoupling>,
+    /// Critical distance ℓ of the nonlocal strength (`physics::nonlocal_strength`);
+    /// `None`: Eq. 8–9 on each particle's own stress.
+    pub nonlocal_length: Option<f64>,
     /// Pre-existing fissures: pairs whose reference positions lie on either side of one
     /// never interact (except by contact).
     pub fissures: Vec<Fissure>,

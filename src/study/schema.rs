@@ -104,8 +104,12 @@ pub struct SpecimenScene {
     pub spacing: f64,
     #[serde(default = "default_smoothing_ratio")]
     pub smoothing_ratio: f64,
-    /// Axial strain rate imposed by the platens (1/s, positive = compression).
+    /// Axial strain rate imposed by the platens (1/s, > 0; its sense is `load`).
     pub strain_rate: f64,
+    /// Compression (platens approach, frictionless) or tension (platens move apart
+    /// and pull the specimen through the wall stress).
+    #[serde(default)]
+    pub load: SpecimenLoad,
     /// Confining pressure on the sides (Pa, compression positive). 0 = uniaxial.
     #[serde(default)]
     pub confining_pressure: f64,
@@ -116,6 +120,14 @@ pub struct SpecimenScene {
     /// `max_strain`. The final state then shows the failure pattern rather than debris.
     #[serde(default = "default_stop_below")]
     pub stop_below: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SpecimenLoad {
+    #[default]
+    Compression,
+    Tension,
 }
 
 fn default_stop_below() -> f64 {
@@ -362,6 +374,11 @@ pub struct Fracture {
     /// What a damaged pair keeps.
     #[serde(default)]
     pub damaged: DamagedContact,
+    /// Critical distance ℓ (m) of the nonlocal strength (`physics::nonlocal_strength`):
+    /// judge Eq. 8–9 on the stress averaged over ~ℓ instead of the particle's own.
+    /// Absent: the paper's local criterion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nonlocal_length: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

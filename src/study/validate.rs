@@ -16,7 +16,7 @@ use crate::study::error::{ErrorKind, Problem};
 use crate::study::schema::{
     Analysis, AnalysisMethod, Damping, MaterialModel, Monitor, NamedMonitor, Numerics, RunControl, Scene, Study, Until,
 };
-use crate::study::validate_material::{check_fissures, check_heterogeneity, check_material};
+use crate::study::validate_material::{check_fissures, check_fracture, check_heterogeneity, check_material};
 
 /// All problems of a study (template or resolved run); empty when it is valid.
 pub(crate) fn validate(study: &Study) -> Vec<Problem> {
@@ -35,6 +35,9 @@ pub(crate) fn validate(study: &Study) -> Vec<Problem> {
                 model_name(study.material.model)
             ),
         );
+    }
+    if let Some(f) = &study.fracture {
+        check_fracture(&mut c, f, study.scene.resolution().spacing);
     }
     if let Some(h) = &study.heterogeneity {
         check_heterogeneity(&mut c, h, &study.material);

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeSet;
 
-use crate::study::schema::{Dist, Fissures, Heterogeneity, HeterogeneousProperty, Material, MaterialModel, RandomDist};
+use crate::study::schema::{Dist, Fissures, Fracture, Heterogeneity, HeterogeneousProperty, Material, MaterialModel, RandomDist};
 use crate::study::validate::{B, Checker, model_name, num};
 
 pub(crate) fn check_material(c: &mut Checker, m: &Material) {
@@ -197,5 +197,20 @@ pub(crate) fn check_fissures(c: &mut Checker, f: &Fissures) {
                 num(y1)
             ),
         );
+    }
+}
+
+/// `fracture.nonlocal_length` (ℓ, `physics::nonlocal_strength`): a length the average
+/// can resolve, at least two particle spacings (physics-notes: ℓ ≥ 2–3 dx), and at most
+/// 10 km.
+pub(crate) fn check_fracture(c: &mut Checker, f: &Fracture, spacing: f64) {
+    if let Some(l) = f.nonlocal_length {
+        let note = format!(
+            "at least 2 × scene.spacing = {}, so that the average spans more than the kernel; \
+             ℓ = (1/π)(K_Ic/σt)²",
+            num(spacing)
+        );
+        let lo = if spacing > 0.0 { B::Closed(2.0 * spacing) } else { B::Open(0.0) };
+        c.range_note("fracture.nonlocal_length", l, lo, B::Closed(1.0e4), "ℓ", "m", &note);
     }
 }

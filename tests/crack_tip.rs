@@ -1,0 +1,71 @@
+//! Crack-tip strength that converges with spacing (issue 11 §2,
+//! `physics::nonlocal_strength`): a centre-cracked plate in uniaxial tension,
+//! `studies/validation/crack_plate.yaml` (36 mm square, 2a = 12 mm, σt = 8 MPa,
+//! ℓ = 2 mm, so K_Ic = σt√(πℓ) = 0.634 MPa√m).
+
+mod common;
+use common::{figure, run_study, with_threads};
+
+const PLATE: &str = "studies/validation/crack_plate.yaml";
+const TENSILE_STRENGTH: f64 = 8.0e6;
+
+fn failure_stress(overrides: &[&str]) -> f64 {
+    let r = run_study(PLATE, overrides);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let (tensile, _, _) = iksph::run::crack_counts(&r.solver.model.particles);
+    assert!(tensile > 0, "the plate did not break: {overrides:?}");
+    assert!(figure(&r, "final_stress") < 0.2 * figure(&r, "peak_stress"), "no drop after the peak: {overrides:?}");
+    figure(&r, "peak_stress")
+}
+
+/// At spacings 1, 0.75 and 0.5 mm (ℓ = 2, 2.7 and 4 dx) the failure stress changes by
+/// less than 10% between the two finest, and lies near the criterion's own continuum
+/// answer: 4.0 MPa for a periodic row of such cracks (Westergaard field, bell average of
+/// radius 1.172ℓ, README "Crack-tip strength"); LEFM with the secant width correction
+/// says 4.30 MPa, the line method 4.0 MPa (infinite plate). A factor 2 in ℓ would move
+/// the answer by 41%.
+#[test]
+fn centre_cracked_plate_strength_converges_with_spacing() {
+    let s: Vec<f64> = ["0.001", "0.00075", "0.0005"]
+        .iter()
+        .map(|dx| failure_stress(&[&format!("scene.spacing={dx}")]))
+        .collect();
+    let change = (s[2] - s[1]).abs() / s[2];
+    assert!(change < 0.10, "failure stress {s:?} Pa: {:.1}% between the two finest", 100.0 * change);
+    let continuum = 4.0e6;
+    assert!((s[2] - continuum).abs() / continuum < 0.2, "finest {:.3e} Pa vs {continuum:.3e} Pa", s[2]);
+}
+
+/// Without the crack the averaged stress is the uniform stress: the plate fails at σt
+/// within 5%.
+#[test]
+fn uncracked_plate_fails_at_the_tensile_strength() {
+    let s = failure_stress(&["fissures=null"]);
+    let error = (s - TENSILE_STRENGTH) / TENSILE_STRENGTH;
+    assert!(error.abs() < 0.05, "uncracked plate failed at {s:.4e} Pa ({:+.1}% of σt)", 100.0 * error);
+}
+
+/// The averaging is a gather over a sorted list: one and two threads give the same
+/// bits, and the effect is listed only when asked for.
+#[test]
+fn nonlocal_strength_is_deterministic_and_listed() {
+    let run = |threads| with_threads(threads, || run_study(PLATE, &[]));
+    let (a, b) = (run(1), run(2));
+    let (pa, pb) = (&a.solver.model.particles, &b.solver.model.particles);
+    assert_eq!(a.solver.step, b.solver.step);
+    assert!(pa.x == pb.x && pa.y == pb.y && pa.state == pb.state && pa.txx == pb.txx, "1 and 2 threads differ");
+    assert_eq!(figure(&a, "peak_stress").to_bits(), figure(&b, "peak_stress").to_bits());
+    let listed = |r: &iksph::run::RunResult| r.solver.effects.names(&r.solver.model).contains(&"nonlocal_strength".into());
+    assert!(listed(&a));
+    let local = run_study(PLATE, &["fracture.nonlocal_length=null", "scene.max_strain=0.00005"]);
+    assert!(!listed(&local));
+}
+
+/// ℓ below two spacings cannot be resolved: a clear error naming the key and the range.
+#[test]
+fn a_nonlocal_length_below_two_spacings_is_refused() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sets = vec!["fracture.nonlocal_length=0.0015".to_string()];
+    let e = iksph::study::load_study(&root.join(PLATE), &sets).err().expect("refused").to_string();
+    assert!(e.contains("fracture.nonlocal_length = 0.0015 is out of range: allowed 0.002 ≤ ℓ"), "{e}");
+}
