@@ -66,6 +66,12 @@ pub fn compute(study: &Study, solver: &Solver, history: &History, body: &Body) -
                 f.insert("peak_stress".into(), json!(peak));
                 f.insert("strain_at_peak".into(), json!(e.get(k).map(|e| sign * e)));
                 f.insert("final_stress".into(), json!(s.last().map(|s| sign * s)));
+                if let Some(first) = first_crack_row(history) {
+                    // The load the specimen carried without a crack: the brittle failure
+                    // load, free of the overshoot that the peak takes while the unloading
+                    // wave from the first crack crosses to the platens.
+                    f.insert("stress_at_first_crack".into(), json!(first.checked_sub(1).map(|k| sign * s[k])));
+                }
             }
             if let (Some(c), Some(phi)) = (study.material.cohesion, study.material.friction_angle) {
                 let phi = phi.to_radians();
@@ -75,6 +81,12 @@ pub fn compute(study: &Study, solver: &Solver, history: &History, body: &Body) -
         _ => {}
     }
     f
+}
+
+/// The first history row with a tensile or shear crack.
+fn first_crack_row(history: &History) -> Option<usize> {
+    let (t, s) = (history.column("cracks_tensile")?, history.column("cracks_shear")?);
+    (0..t.len()).find(|&k| t[k] + s[k] > 0.0)
 }
 
 /// Column figures over solid particles farther than 2h from every wall: RMS error of

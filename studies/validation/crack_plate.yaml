@@ -16,8 +16,9 @@ scene:
   height: 0.036
   spacing: 0.001
   smoothing_ratio: 1.3
-  strain_rate: 2.0
+  strain_rate: 4.0
   max_strain: 0.0012
+  stop_below: 0.5
 material:
   model: brittle
   density: 2500.0
@@ -39,5 +40,5 @@ numerics:
   damping: none
 run:
   until: equilibrium
-  output_every: 20
+  output_every: 5
   max_steps: 1000000

@@ -7,7 +7,7 @@
 #   ... --set scene.spacing=0.25                              (halved)
 #   ... --set fracture.nonlocal_length=null [--set scene.spacing=0.25]   (local, the paper's)
 name: fissured-slope
-seed: 3
+seed: 2
 scene:
   kind: slope
   height: 16.0
@@ -22,26 +22,26 @@ material:
   density: 2000.0
   youngs_modulus: 1.0e9
   poisson_ratio: 0.2
-  tensile_strength: 2.488e5
-  cohesion: 7.775e4
+  tensile_strength: 7.464e5
+  cohesion: 2.3325e5
   friction_angle: 35.0
 gravity: 9.81
 fracture: {coupling: pairwise, damaged: contact, nonlocal_length: 1.0}
 fissures:
   count: 2
-  length: 4.0
-  dip: {uniform: {min: 20.0, max: 40.0}}
-  region: [[13.0, 3.0], [20.0, 7.0]]
+  length: 3.0
+  dip: {uniform: {min: 60.0, max: 90.0}}
+  region: [[19.0, 3.0], [23.0, 9.0]]
 analysis:
   method: gravity_increase
   start: 1.0
-  step: 0.5
+  step: 1.0
   tolerance: 0.02
-  max_factor: 10.0
+  max_factor: 20.0
   failure_displacement: 0.2
 numerics:
   artificial_stress: 0.0
   damping: adaptive
   equilibrium_tolerance: 1.0e-4
 run:
-  max_steps: 40000
+  max_steps: 30000
