@@ -10,11 +10,16 @@
 //! * [`random`]: generators, distributions, Weibull fields, fissures;
 //! * [`sph`]: particles (struct of arrays), kernels, neighbour search;
 //! * [`physics`]: one file per effect;
-//! * [`solver`]: time integration, time step, active effects, checks;
+//! * [`solver`]: the lists of terms a model needs (assembled once), the passes that
+//!   run them, time integration, time step, checks;
 //! * [`run`]: one run from spec to result;
 //! * [`output`]: Parquet tables, provenance, atomic files, merge;
 //! * [`runner`]: sweeps of a design: parallel, resumable, sharded runs;
 //! * [`analysis`]: summaries of a sweep's `runs.parquet` (polars).
+//!
+//! The lower layers (`sph`, `physics`, `random`, `solver`, `stability`) own their
+//! types (kernel kind, coupling, damping, distributions, analysis settings) and never
+//! import `study::schema`; the schema imports them.
 
 pub mod analysis;
 pub mod cli;

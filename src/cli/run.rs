@@ -3,6 +3,7 @@
 
 use crate::output::{atomic, parquet_io, provenance};
 use crate::runner::{self, ProgressMode, Shard, SweepOptions};
+use crate::solver::RunStatus;
 use crate::study::{self, LoadedStudy, RunSpec};
 use anyhow::Context;
 use clap::Args;
@@ -71,7 +72,7 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
         wrote.extend(pictures);
         println!("wrote {}/{{{}}}", out.display(), wrote.join(", "));
     }
-    Ok(if matches!(result.status(), "ok" | "no_failure") { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if matches!(result.status(), RunStatus::Ok | RunStatus::NoFailure) { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 /// The shard from `--shard`, else from the SLURM array variables, else everything.

@@ -9,7 +9,7 @@ pub fn density_rate_term(m_j: f64, vx_ij: f64, vy_ij: f64, gx: f64, gy: f64) -> 
 #[cfg(test)]
 mod tests {
     use crate::sph::Kernel;
-    use crate::study::schema::KernelKind;
+    use crate::sph::kernel::KernelKind;
 
     /// Uniform expansion v = κ·x on a lattice: dρ/dt = −ρ·∇·v = −2κρ at an interior
     /// particle (a wrong sign or factor 2 fails).

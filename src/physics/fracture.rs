@@ -27,7 +27,7 @@
 //! of falling through it, but never pulls or shears. `none`: a broken pair does
 //! nothing at all (broken rock falls through intact rock).
 
-use crate::study::schema::{Coupling, DamagedContact};
+use serde::{Deserialize, Serialize};
 
 /// The principal stresses (σ1, σ3): the largest and smallest of the in-plane
 /// eigenvalues and σzz.
@@ -89,6 +89,78 @@ impl FractureCoupling {
     pub fn keeps_contact(&self) -> bool {
         self.damaged == DamagedContact::Contact
     }
+
+    /// How a pair interacts: `cut` when it crosses a fissure (`solver::cuts`).
+    #[inline]
+    pub fn pair_mode(&self, cut: bool, xi_i: f64, xi_j: f64) -> PairMode {
+        let w = if cut { 0.0 } else { self.weight(xi_i, xi_j) };
+        if w > 0.0 {
+            PairMode::Full
+        } else if self.keeps_contact() {
+            PairMode::Contact
+        } else {
+            PairMode::Nothing
+        }
+    }
+
+    /// What a particle with mark ξ sums in the rate pass.
+    #[inline]
+    pub fn particle_rates(&self, xi: f64) -> ParticleRates {
+        if xi != 0.0 {
+            ParticleRates::Full
+        } else if self.keeps_contact() {
+            ParticleRates::ContinuityOnly
+        } else {
+            ParticleRates::None
+        }
+    }
+}
+
+/// How pair (i, j) interacts (see "The ξ coupling").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PairMode {
+    /// Intact material: every term.
+    Full,
+    /// Broken (by ξ or a fissure cut), but still pushes: the contact terms only.
+    Contact,
+    Nothing,
+}
+
+/// What a particle sums in the rate pass (see "What a damaged particle keeps").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParticleRates {
+    Full,
+    /// Damaged, keeping contact: continuity over all its neighbours (so its pressure
+    /// answers compression), but no velocity gradient (its deviator stays zero).
+    ContinuityOnly,
+    /// Damaged without contact: nothing.
+    None,
+}
+
+/// The contact pair tensor of a broken pair, −(p_i⁺/ρ_i² + p_j⁺/ρ_j²)·I: compressive
+/// pressure only (see "What a damaged particle keeps").
+#[inline]
+pub fn contact_pressure(p_i: f64, rho_i: f64, p_j: f64, rho_j: f64) -> f64 {
+    -(p_i.max(0.0) / (rho_i * rho_i) + p_j.max(0.0) / (rho_j * rho_j))
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coupling {
+    /// Eq. 6 literally: particle i's sums use ξ_i·∇W.
+    Paper,
+    /// Each pair weighted by ξ_i·ξ_j: momentum-conserving.
+    Pairwise,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DamagedContact {
+    /// A broken pair still pushes (compressive pressure only), never pulls or shears.
+    #[default]
+    Contact,
+    /// A broken pair does nothing at all.
+    None,
 }
 
 #[cfg(test)]

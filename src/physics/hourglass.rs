@@ -20,6 +20,7 @@
 //! spring. Reference positions are the particles' `x_ref`, `y_ref` (the initial ones).
 
 use super::stress_rate::VelocityGradient;
+use crate::sph::{Kernel, Particles};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HourglassControl {
@@ -90,11 +91,46 @@ impl DeformationGradient {
     }
 }
 
+impl HourglassControl {
+    /// The acceleration of solid i from solid j: `fs` are the deformation gradients of
+    /// `deformation_gradient`, one per particle.
+    #[inline]
+    pub fn pair_acceleration(&self, p: &Particles, kernel: &Kernel, fs: &[VelocityGradient], i: usize, j: usize) -> [f64; 2] {
+        let big = [p.x_ref[j] - p.x_ref[i], p.y_ref[j] - p.y_ref[i]];
+        let r0 = (big[0] * big[0] + big[1] * big[1]).sqrt();
+        if r0 >= kernel.support() {
+            return [0.0; 2];
+        }
+        let side = |k: usize| Side { f: &fs[k], volume: p.mass[k] / p.rho0[k], youngs: youngs_modulus(p.bulk[k], p.shear[k]) };
+        let f = self.pair_force(side(i), side(j), [p.x[j] - p.x[i], p.y[j] - p.y[i]], big, kernel.w(r0));
+        [f[0] / p.mass[i], f[1] / p.mass[i]]
+    }
+}
+
+impl DeformationGradient {
+    /// Adds neighbour j of particle i (an intact pair to a solid or fixed-wall
+    /// particle) with the reference kernel gradient at the reference separation.
+    #[inline]
+    pub fn add_neighbour(&mut self, p: &Particles, kernel: &Kernel, i: usize, j: usize) {
+        let big = [p.x_ref[i] - p.x_ref[j], p.y_ref[i] - p.y_ref[j]];
+        let r2 = big[0] * big[0] + big[1] * big[1];
+        if r2 >= kernel.support() * kernel.support() {
+            return;
+        }
+        let f = kernel.grad_factor(r2.sqrt());
+        let vol = p.mass[j] / p.rho0[j];
+        self.add(vol, [p.x[i] - p.x[j], p.y[i] - p.y[j]], big, [f * big[0], f * big[1]]);
+    }
+}
+
+/// The deformation gradient of a particle that has none of its own (walls): identity.
+pub const IDENTITY: VelocityGradient = VelocityGradient { xx: 1.0, xy: 0.0, yx: 0.0, yy: 1.0 };
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::sph::Kernel;
-    use crate::study::schema::KernelKind;
+    use crate::sph::kernel::KernelKind;
 
     /// A jittered patch; returns reference positions.
     fn patch(n: i32, dx: f64) -> Vec<[f64; 2]> {

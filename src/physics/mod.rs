@@ -1,12 +1,13 @@
-//! One file per physical effect. Each exposes small `#[inline]` functions that the
-//! solver's two neighbour passes call; which of them run is decided once per model by
-//! `solver::effects::Effects`.
+//! One file per physical effect. Each says what it prepares per particle and what it
+//! adds per pair, as small `#[inline]` functions; `solver::effects` assembles the terms
+//! a study asks for into one list per pass, and `solver::passes` runs the loops.
 //!
 //! Pass A (rates, needs velocities): `continuity`, `stress_rate` (velocity gradient and
-//! the Jaumann Hooke rate), `energy`.
+//! the Jaumann Hooke rate), `kernel_correction`, `energy`, `xsph`.
 //! Pass B (forces, needs stresses): `momentum`, `viscosity`, `artificial_stress`,
-//! `walls` (their stress is extrapolated just before pass B), `hourglass`.
-//! Per particle: `eos`, `damping`.
+//! `kernel_correction`, `hourglass`, the broken-pair contact of `fracture`, `walls`
+//! (their stress is extrapolated just before pass B).
+//! Per particle: `eos`, `plasticity`, `fracture` (criteria, the ξ pair mode), `damping`.
 
 pub mod artificial_stress;
 pub mod continuity;
@@ -15,8 +16,10 @@ pub mod energy;
 pub mod eos;
 pub mod fracture;
 pub mod hourglass;
+pub mod kernel_correction;
 pub mod momentum;
 pub mod plasticity;
 pub mod stress_rate;
 pub mod viscosity;
 pub mod walls;
+pub mod xsph;

@@ -44,7 +44,7 @@ pub fn corrected_stress_acceleration(
 #[cfg(test)]
 mod tests {
     use crate::sph::Kernel;
-    use crate::study::schema::KernelKind;
+    use crate::sph::kernel::KernelKind;
 
     /// A uniform stress exerts no net force on an interior particle, and a linear
     /// stress σyy = s·y gives dv/dt = (∂σyy/∂y)/ρ = s/ρ upward (catches a sign).

@@ -122,7 +122,7 @@ mod tests {
     #[test]
     fn correction_is_exact_for_linear_fields_at_a_free_surface() {
         use crate::sph::Kernel;
-        use crate::study::schema::KernelKind;
+        use crate::sph::kernel::KernelKind;
         let dx = 0.1;
         let k = Kernel::new(KernelKind::CubicSpline, 1.3 * dx);
         let (mut raw, mut m) = (VelocityGradient::default(), VelocityGradient::default());

@@ -14,10 +14,9 @@
 //! shift is negligible). The bound makes a distribution that is almost never positive
 //! an error instead of a hang.
 
-use super::lcg::box_muller;
-use crate::study::schema::{Dist, RandomDist};
 use rand::Rng;
 use rand::rngs::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
 
 /// A source of uniform numbers in the open interval (0, 1).
 pub trait UniformSource {
@@ -112,6 +111,66 @@ pub fn sample_positive(dist: &Dist, src: &mut impl UniformSource) -> Result<f64,
         "distribution {dist:?} gave no positive value in {MAX_TRUNCATION_TRIES} draws; \
          a length must be > 0"
     ))
+}
+
+/// A value or a distribution: `20.0`, `{normal: {mean, sd}}`, `{uniform: {min, max}}`,
+/// `{lognormal: {mean, sd}}` (mean and sd of the value itself, not of its log).
+///
+/// Serialized untagged; deserialized by hand (below) because serde's untagged enums
+/// only say "did not match any variant", which tells a user nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Dist {
+    Constant(f64),
+    Random(RandomDist),
+}
+
+/// The forms a `Dist` accepts, quoted in its error messages.
+pub const DIST_FORMS: &str = "a number (e.g. 20.0), {normal: {mean: .., sd: ..}}, \
+{uniform: {min: .., max: ..}} or {lognormal: {mean: .., sd: ..}}";
+
+impl<'de> Deserialize<'de> for Dist {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let value = serde_json::Value::deserialize(d)?;
+        match &value {
+            serde_json::Value::Number(n) => {
+                n.as_f64().map(Dist::Constant).ok_or_else(|| D::Error::custom(format!("{n} is not a finite number")))
+            }
+            serde_json::Value::Object(_) => match serde_path_to_error::deserialize(&value) {
+                Ok(r) => Ok(Dist::Random(r)),
+                Err(e) => Err(D::Error::custom(format!(
+                    "invalid distribution ({}{}); accepted: {DIST_FORMS}",
+                    describe_inner_path(e.path()),
+                    e.inner()
+                ))),
+            },
+            other => Err(D::Error::custom(format!("invalid distribution {other}; accepted: {DIST_FORMS}"))),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum RandomDist {
+    Normal { mean: f64, sd: f64 },
+    Uniform { min: f64, max: f64 },
+    Lognormal { mean: f64, sd: f64 },
+}
+
+/// `normal.sdd: ` for an error inside a distribution or point, so that the user sees
+/// where inside the flow mapping it is.
+pub(crate) fn describe_inner_path(path: &serde_path_to_error::Path) -> String {
+    let p = path.to_string();
+    if p == "." || p == "?" { String::new() } else { format!("{p}: ") }
+}
+
+/// Box–Muller, Eq. 11 corrected: a standard normal from two uniforms in (0, 1),
+/// `z = √(−2 ln r1)·cos(2π r2)`. Only the cosine branch is used (the sine partner is
+/// discarded), so every normal draw consumes exactly two uniforms: a fixed, documented
+/// draw count.
+pub fn box_muller(r1: f64, r2: f64) -> f64 {
+    (-2.0 * r1.ln()).sqrt() * (std::f64::consts::TAU * r2).cos()
 }
 
 #[cfg(test)]

@@ -18,10 +18,9 @@
 //! Every particle within d = 1.1·dx of a search point (distance ≤ d) is a fissure
 //! particle. A uniform grid (cell ≥ d) makes it O(particles + search points).
 
-use super::dist::{UniformSource, check, sample, sample_positive};
+use super::dist::{Dist, UniformSource, check, sample, sample_positive};
 use super::lcg::Minstd;
 use super::streams::{Stream, rng_for};
-use crate::study::schema::{FissureGenerator, Fissures};
 use serde::{Deserialize, Serialize};
 
 /// One straight fissure: end points, length fl (m) and dip θ (degrees).
@@ -243,6 +242,36 @@ pub fn segment_crosses(fissure: &Fissure, a: (f64, f64), b: (f64, f64)) -> bool 
         || (d2 == 0.0 && on_segment(a, b, q))
         || (d3 == 0.0 && on_segment(p, q, a))
         || (d4 == 0.0 && on_segment(p, q, b))
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fissures {
+    /// Fissures per m² of the generation region (Q); exclusive with `count`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Number of fissures N; exclusive with `density`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    /// Fissure length fl (m).
+    pub length: Dist,
+    /// Dip θ (degrees from horizontal, counter-clockwise).
+    pub dip: Dist,
+    /// Generation region [[x0, y0], [x1, y1]]; default: the body's bounding box.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub region: Option<[[f64; 2]; 2]>,
+    #[serde(default)]
+    pub generator: FissureGenerator,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FissureGenerator {
+    /// Eq. 10 with MINSTD constants (a = 16807, c = 0, M = 2³¹ − 1): the paper's method.
+    Lcg,
+    /// ChaCha8 sub-stream of the run seed (default).
+    #[default]
+    Chacha,
 }
 
 #[cfg(test)]

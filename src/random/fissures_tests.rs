@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::random::lcg::MINSTD_M;
-use crate::study::schema::{Dist, RandomDist};
+use crate::random::dist::{Dist, RandomDist};
 
 fn spec(count: u64, length: Dist, dip: Dist, generator: FissureGenerator) -> Fissures {
     Fissures { density: None, count: Some(count), length, dip, region: None, generator }

@@ -13,9 +13,11 @@
 //! **Erratum Eq. 11:** the paper writes `μ + σ·√(−2 ln r_n · cos(2π r_n))` with one
 //! uniform and the cosine under the root, which is not normal (and is NaN whenever the
 //! cosine is negative). The Box–Muller transform needs two independent uniforms:
-//! `z = √(−2 ln r1)·cos(2π r2)`, see [`box_muller`].
+//! `z = √(−2 ln r1)·cos(2π r2)`, see [`super::dist::box_muller`].
 
 use super::dist::UniformSource;
+#[cfg(test)]
+use super::dist::box_muller;
 
 /// MINSTD multiplier a = 7⁵ (Eq. 10).
 pub const MINSTD_A: u64 = 16_807;
@@ -67,13 +69,6 @@ impl UniformSource for Minstd {
     }
 }
 
-/// Box–Muller, Eq. 11 corrected: a standard normal from two uniforms in (0, 1),
-/// `z = √(−2 ln r1)·cos(2π r2)`. Only the cosine branch is used (the sine partner is
-/// discarded), so every normal draw consumes exactly two uniforms: a fixed, documented
-/// draw count.
-pub fn box_muller(r1: f64, r2: f64) -> f64 {
-    (-2.0 * r1.ln()).sqrt() * (std::f64::consts::TAU * r2).cos()
-}
 
 #[cfg(test)]
 mod tests {

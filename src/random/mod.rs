@@ -13,12 +13,13 @@
 
 pub mod dist;
 pub mod fissures;
+pub mod heterogeneity;
 pub mod lcg;
 pub mod streams;
 pub mod weibull;
 
-pub use dist::{UniformSource, sample, sample_positive};
+pub use dist::{UniformSource, box_muller, sample, sample_positive};
 pub use fissures::{Fissure, generate, mark, segment_crosses};
-pub use lcg::{Minstd, box_muller};
+pub use lcg::Minstd;
 pub use streams::{Stream, derive_seed, rng_for};
 pub use weibull::{gamma, heterogeneous_fields, ln_gamma, weibull_field, weibull_scale};

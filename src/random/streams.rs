@@ -13,7 +13,7 @@
 //! adding enum variants never changes an existing id. `StdRng` and `thread_rng` are
 //! never used: both are unspecified across releases or non-deterministic.
 
-use crate::study::schema::HeterogeneousProperty;
+use super::heterogeneity::HeterogeneousProperty;
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 

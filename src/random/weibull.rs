@@ -17,7 +17,7 @@
 
 use super::dist::UniformSource;
 use super::streams::{Stream, rng_for};
-use crate::study::schema::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
+use super::heterogeneity::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
 use std::collections::BTreeMap;
 
 /// Lanczos coefficients, g = 7, n = 9 (Numerical Recipes / Godfrey); relative error

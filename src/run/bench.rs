@@ -101,26 +101,7 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
     ];
     let mut out = serde_json::Map::new();
     for (name, sets) in variants {
-        let mut all = base.clone();
-        all.extend(sets.iter().map(|s| s.to_string()));
-        let loaded = crate::study::load_study_str(STUDY, "bench-specimen.yaml", &all)?;
-        let spec = crate::study::expand(&loaded)?.remove(0);
-        let scene = crate::scene::build(&spec.study, spec.seed)?;
-        let mut solver = Solver::new(scene.model);
-        let Timing { secs, cpu, .. } = time_steps(&mut solver, steps)?;
-        let cpu = cpu.map(|c| c / steps as f64);
-        let n = solver.model.particles.len();
-        out.insert(
-            name.into(),
-            json!({
-                "particles": n,
-                "steps": steps,
-                "seconds_per_step": secs / steps as f64,
-                "cpu_seconds_per_step": cpu,
-                "ns_per_particle_step": secs * 1e9 / (steps as f64 * n as f64),
-                "active_effects": solver.effects.names(&solver.model),
-            }),
-        );
+        out.insert(name.into(), time_specimen(STUDY, &base, sets, steps)?);
     }
     // CPU time where the platform gives it (fairer on a shared machine), else wall time.
     let per =
@@ -128,7 +109,61 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
     let (elastic, brittle, full) = (per("elastic"), per("brittle"), per("brittle_weibull_fissures"));
     out.insert("brittle_over_elastic".into(), json!(brittle / elastic));
     out.insert("full_over_elastic".into(), json!(full / elastic));
+    out.insert("effects".into(), effect_ladder(STUDY, &base, steps)?);
     Ok(Value::Object(out))
+}
+
+/// The cost of each effect on the specimen: an elastic specimen without the optional
+/// terms, then one term more per row (cumulative), each with its `active_effects`.
+fn effect_ladder(study: &str, base: &[String], steps: u64) -> anyhow::Result<Value> {
+    const ELASTIC: &[&str] = &[
+        "material.model=elastic",
+        "fracture=null",
+        "material.tensile_strength=null",
+        "material.cohesion=null",
+        "material.friction_angle=null",
+    ];
+    let ladder: [(&str, &[&str]); 6] = [
+        ("elastic", &["numerics.kernel_correction=false"]),
+        ("artificial_stress", &["numerics.artificial_stress=0.3"]),
+        ("hourglass", &["numerics.hourglass=1.25"]),
+        ("kernel_correction", &["numerics.kernel_correction=true"]),
+        ("fracture", &[]),
+        ("fissures", &["fissures={count: 8, length: 0.02, dip: {uniform: {min: 20, max: 70}}}"]),
+    ];
+    let mut sets: Vec<&str> = ELASTIC.to_vec();
+    let mut rows = Vec::new();
+    for (name, more) in ladder {
+        if name == "fracture" {
+            sets.retain(|s| !ELASTIC.contains(s));
+        }
+        sets.extend_from_slice(more);
+        let mut row = time_specimen(study, base, &sets, steps)?;
+        row["added"] = json!(name);
+        rows.push(row);
+    }
+    Ok(Value::Array(rows))
+}
+
+/// One specimen form (`sets` on top of `base`), timed over `steps` steps.
+fn time_specimen(study: &str, base: &[String], sets: &[&str], steps: u64) -> anyhow::Result<Value> {
+    let mut all = base.to_vec();
+    all.extend(sets.iter().map(|s| s.to_string()));
+    let loaded = crate::study::load_study_str(study, "bench-specimen.yaml", &all)?;
+    let spec = crate::study::expand(&loaded)?.remove(0);
+    let scene = crate::scene::build(&spec.study, spec.seed)?;
+    let mut solver = Solver::new(scene.model);
+    let Timing { secs, cpu, .. } = time_steps(&mut solver, steps)?;
+    let n = solver.model.particles.len();
+    Ok(json!({
+        "particles": n,
+        "steps": steps,
+        "seconds_per_step": secs / steps as f64,
+        "cpu_seconds_per_step": cpu.map(|c| c / steps as f64),
+        "ns_per_particle_step": secs * 1e9 / (steps as f64 * n as f64),
+        "cpu_ns_per_particle_step": cpu.map(|c| c * 1e9 / (steps as f64 * n as f64)),
+        "active_effects": solver.effects.names(&solver.model),
+    }))
 }
 
 /// What the timed steps cost: wall and CPU seconds, pair visits, neighbour rebuilds.

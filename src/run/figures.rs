@@ -20,9 +20,9 @@ pub fn row(study: &Study, solver: &Solver) -> Vec<(&'static str, f64)> {
         ("cracks_shear", s as f64),
     ];
     if let Scene::Specimen(sp) = &study.scene {
-        let normal = &solver.model.particles.normal;
-        let top = solver.wall_force(|j| normal[j] == specimen::TOP_PLATEN);
-        let bottom = solver.wall_force(|j| normal[j] == specimen::BOTTOM_PLATEN);
+        let wall = &solver.model.particles.wall;
+        let top = solver.wall_force(|j| wall[j] == Some(specimen::TOP_PLATEN));
+        let bottom = solver.wall_force(|j| wall[j] == Some(specimen::BOTTOM_PLATEN));
         row.push(("axial_strain", sp.strain_rate * solver.time));
         row.push(("axial_stress", 0.5 * (bottom[1] - top[1]) / sp.width));
     }

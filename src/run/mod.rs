@@ -9,7 +9,7 @@ pub mod tables;
 
 use crate::scene::{self, Body};
 use crate::solver::relax::{self, RunOutcome};
-use crate::solver::{History, Solver};
+use crate::solver::{History, RunStatus, Solver};
 use crate::stability::{self, FactorKind, StabilityResult};
 use crate::study::schema::{AnalysisMethod, Scene, Study, Until};
 use serde_json::{Map, Value, json};
@@ -30,7 +30,7 @@ pub struct RunResult {
 impl RunResult {
     /// The run's status: the stability analysis's (`ok`, `no_failure`,
     /// `unstable_at_start`, `diverged`) when there is one, else the solver's.
-    pub fn status(&self) -> &'static str {
+    pub fn status(&self) -> RunStatus {
         match &self.stability {
             Some(s) => s.status,
             None => self.outcome.status(),
@@ -109,7 +109,7 @@ pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
                 if a.method == AnalysisMethod::GravityIncrease { FactorKind::Gravity } else { FactorKind::Strength };
             let r = stability::search(&mut solver, kind, a, study.run.max_steps);
             let outcome = match r.status {
-                "diverged" => RunOutcome::Diverged(crate::solver::checks::Divergence {
+                RunStatus::Diverged => RunOutcome::Diverged(crate::solver::checks::Divergence {
                     step: solver.step,
                     time: solver.time,
                     message: r.message.clone(),

@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::row::{RunRecord, failure_status};
+use crate::solver::RunStatus;
 
 /// The shortest interval between two periodic log lines.
 pub const LOG_EVERY: Duration = Duration::from_secs(10);
@@ -83,7 +84,7 @@ impl Progress {
             let why = rec.message.as_deref().unwrap_or("");
             self.line(&format!("run {}: {}: {why}", rec.run_index, rec.status));
         }
-        if let (Some(sf), "ok") = (rec.sf, rec.status.as_str()) {
+        if let (Some(sf), Some(RunStatus::Ok)) = (rec.sf, RunStatus::parse(&rec.status)) {
             self.sf_sum += sf;
             self.sf_n += 1;
         }

@@ -27,19 +27,20 @@ use serde_json::Value;
 use crate::output::provenance::study_provenance;
 use crate::output::table::{Column, ColumnData, Table};
 use crate::run::RunResult;
+use crate::solver::RunStatus;
 use crate::study::{LoadedStudy, RunSpec, design_hash};
 
 /// Statuses that mean the run gave no stability answer: they count as failed in
 /// progress and summaries, and stop a `--fail-fast` sweep.
 pub fn failure_status(status: &str) -> bool {
-    matches!(status, "error" | "panic" | "diverged" | "not_converged")
+    RunStatus::parse(status).is_some_and(RunStatus::is_failure)
 }
 
 /// A run that did not produce a result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failure {
-    /// `error` or `panic`.
-    pub status: &'static str,
+    /// `Error` or `Panic`.
+    pub status: RunStatus,
     pub message: String,
 }
 
@@ -166,7 +167,7 @@ pub fn record(
         }
         Err(f) => (f.status.to_string(), f.message.clone(), Value::Null, None),
     };
-    let message = (!message.is_empty() && status != "ok").then_some(message);
+    let message = (!message.is_empty() && status != RunStatus::Ok.as_str()).then_some(message);
     let f = |k: &str| ColumnData::OptF64(vec![summary.get(k).and_then(Value::as_f64)]);
     let i = |k: &str| {
         let v = summary.get(k).and_then(Value::as_u64).map(|x| x as i64);

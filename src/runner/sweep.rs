@@ -27,6 +27,7 @@ use super::row::{self, Failure, RowSchema, RunRecord, failure_status};
 use crate::output::merge::{HISTORIES_DIR, MergeReport, RUNS_DIR, history_part_path, merge_dir, run_part_path};
 use crate::output::parquet_io::write_parquet;
 use crate::run::RunResult;
+use crate::solver::RunStatus;
 use crate::study::{LoadedStudy, RunSpec, design_hash};
 
 #[derive(Debug, Clone)]
@@ -236,9 +237,9 @@ where
     let wall = started.elapsed().as_secs_f64();
     let outcome = match caught {
         Ok(Ok(result)) => Ok(result),
-        Ok(Err(e)) => Err(Failure { status: "error", message: format!("{e:#}") }),
+        Ok(Err(e)) => Err(Failure { status: RunStatus::Error, message: format!("{e:#}") }),
         Err(payload) => Err(Failure {
-            status: "panic",
+            status: RunStatus::Panic,
             message: format!(
                 "iksph panicked: {} (a bug: please report it with `iksph reproduce`)",
                 panic_message(payload.as_ref())

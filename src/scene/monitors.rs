@@ -1,24 +1,10 @@
 //! Monitor points: the solid particle nearest to a named or given point.
 
 use super::Body;
+use super::lattice::nearest_solid;
 use crate::solver::model::MonitorPoint;
-use crate::sph::{Kind, Particles};
+use crate::sph::Particles;
 use crate::study::schema::{Monitor, NamedMonitor, Scene};
-
-/// Index of the solid particle nearest to (x, y) (lowest index on ties).
-pub fn nearest_solid(p: &Particles, x: f64, y: f64) -> usize {
-    let mut best = (f64::INFINITY, 0);
-    for i in 0..p.len() {
-        if p.kind[i] != Kind::Solid {
-            continue;
-        }
-        let d = (p.x[i] - x).powi(2) + (p.y[i] - y).powi(2);
-        if d < best.0 {
-            best = (d, i);
-        }
-    }
-    best.1
-}
 
 /// Resolves the study's `monitors` list.
 pub fn resolve(requested: &[Monitor], p: &Particles, body: &Body, scene: &Scene) -> anyhow::Result<Vec<MonitorPoint>> {

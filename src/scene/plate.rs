@@ -10,7 +10,7 @@ use super::lattice::fill_rect;
 use super::material::Elastic;
 use super::{Body, Geometry, wall_layers};
 use crate::solver::model::MonitorPoint;
-use crate::sph::{Kind, Particles};
+use crate::sph::{Kind, Particles, WallKind};
 use crate::study::schema::PlateScene;
 
 /// kL of the first cantilever mode.
@@ -22,20 +22,19 @@ pub fn build(s: &PlateScene, material: &Elastic, support: f64) -> Geometry {
     let mut p = Particles::default();
     let clamp = (s.clamp_length / dx).round().max(1.0) * dx;
     let t = wall_layers(dx, support) as f64 * dx;
-    fill_rect(&mut p, Kind::Solid, (-clamp, l), (-0.5 * h, 0.5 * h), dx, material, [0.0, 0.0], |_, _| true);
-    fill_rect(&mut p, Kind::Wall, (-clamp, 0.0), (0.5 * h, 0.5 * h + t), dx, material, [0.0, 0.0], |_, _| true);
-    fill_rect(&mut p, Kind::Wall, (-clamp, 0.0), (-0.5 * h - t, -0.5 * h), dx, material, [0.0, 0.0], |_, _| true);
+    fill_rect(&mut p, None, (-clamp, l), (-0.5 * h, 0.5 * h), dx, material, |_, _| true);
+    fill_rect(&mut p, Some(WallKind::Fixed), (-clamp, 0.0), (0.5 * h, 0.5 * h + t), dx, material, |_, _| true);
+    fill_rect(&mut p, Some(WallKind::Fixed), (-clamp, 0.0), (-0.5 * h - t, -0.5 * h), dx, material, |_, _| true);
     fill_rect(
         &mut p,
-        Kind::Wall,
+        Some(WallKind::Fixed),
         (-clamp - t, -clamp),
         (-0.5 * h - t, 0.5 * h + t),
         dx,
         material,
-        [0.0, 0.0],
         |_, _| true,
     );
-    let tip = super::monitors::nearest_solid(&p, l, 0.0);
+    let tip = super::lattice::nearest_solid(&p, l, 0.0);
     Geometry {
         particles: p,
         body: Body { x0: 0.0, y0: -0.5 * h, x1: l, y1: 0.5 * h },

@@ -17,7 +17,7 @@ use super::lattice::{self, fill_rect};
 use super::material::Elastic;
 use super::{Body, Geometry, wall_layers};
 use crate::solver::model::MonitorPoint;
-use crate::sph::{Kind, Particles};
+use crate::sph::{Particles, WallKind};
 use crate::study::schema::SlopeScene;
 
 /// The section as a polygon, and the crest edge.
@@ -72,7 +72,7 @@ pub fn build(s: &SlopeScene, material: &Elastic, support: f64) -> Geometry {
     // that overhangs the outline would otherwise sit a fraction of dx from the wall.
     let (x1, y1) = (lattice::snap(x0, x1, dx), lattice::snap(y0, y1, dx));
     let mut p = Particles::default();
-    fill_rect(&mut p, Kind::Solid, (x0, x1), (y0, y1), dx, material, [0.0, 0.0], |x, y| inside(&poly, x, y));
+    fill_rect(&mut p, None, (x0, x1), (y0, y1), dx, material, |x, y| inside(&poly, x, y));
     let height_at = |x: f64| -> f64 {
         (0..p.len()).filter(|&i| (p.x[i] - x).abs() < 0.6 * dx).map(|i| p.y[i] + 0.5 * dx).fold(y0, f64::max)
     };
@@ -83,12 +83,12 @@ pub fn build(s: &SlopeScene, material: &Elastic, support: f64) -> Geometry {
         _ => toe_height(&poly, x0, y0, y1),
     };
     let h_right = height_at(x1 - 0.5 * dx);
-    fill_rect(&mut p, Kind::Wall, (x0 - t, x1 + t), (y0 - t, y0), dx, material, [0.0, 0.0], |_, _| true);
+    fill_rect(&mut p, Some(WallKind::Fixed), (x0 - t, x1 + t), (y0 - t, y0), dx, material, |_, _| true);
     if h_left > y0 {
-        fill_rect(&mut p, Kind::Wall, (x0 - t, x0), (y0, snap(h_left, y0, dx)), dx, material, [1.0, 0.0], |_, _| true);
+        fill_rect(&mut p, Some(WallKind::Roller { normal: [1.0, 0.0] }), (x0 - t, x0), (y0, snap(h_left, y0, dx)), dx, material, |_, _| true);
     }
-    fill_rect(&mut p, Kind::Wall, (x1, x1 + t), (y0, snap(h_right, y0, dx)), dx, material, [-1.0, 0.0], |_, _| true);
-    let crest_particle = super::monitors::nearest_solid(&p, crest[0], crest[1]);
+    fill_rect(&mut p, Some(WallKind::Roller { normal: [-1.0, 0.0] }), (x1, x1 + t), (y0, snap(h_right, y0, dx)), dx, material, |_, _| true);
+    let crest_particle = super::lattice::nearest_solid(&p, crest[0], crest[1]);
     Geometry {
         particles: p,
         body: Body { x0, y0, x1, y1 },
@@ -117,6 +117,7 @@ fn snap(y: f64, y0: f64, dx: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sph::Kind;
 
     fn scene(angle: f64) -> SlopeScene {
         SlopeScene {

@@ -11,31 +11,31 @@ use super::lattice::fill_rect;
 use super::material::Elastic;
 use super::{Body, Geometry, wall_layers};
 use crate::solver::model::MonitorPoint;
-use crate::sph::{Kind, Particles};
+use crate::sph::{Kind, Particles, WallKind};
 use crate::study::schema::SpecimenScene;
 
-/// Normals that identify the platens' wall particles.
-pub const TOP_PLATEN: [f64; 2] = [0.0, -1.0];
-pub const BOTTOM_PLATEN: [f64; 2] = [0.0, 1.0];
+/// The platens' wall particles: frictionless (roller) walls, told apart by their normal.
+pub const TOP_PLATEN: WallKind = WallKind::Roller { normal: [0.0, -1.0] };
+pub const BOTTOM_PLATEN: WallKind = WallKind::Roller { normal: [0.0, 1.0] };
 
 pub fn build(s: &SpecimenScene, material: &Elastic, support: f64) -> Geometry {
     let dx = s.spacing;
     let t = wall_layers(dx, support) as f64 * dx;
     let (w, h) = (super::lattice::snap(0.0, s.width, dx), super::lattice::snap(0.0, s.height, dx));
     let mut p = Particles::default();
-    fill_rect(&mut p, Kind::Solid, (0.0, w), (0.0, h), dx, material, [0.0, 0.0], |_, _| true);
+    fill_rect(&mut p, None, (0.0, w), (0.0, h), dx, material, |_, _| true);
     // Platens wider than the specimen so that it can spread under them.
     // Platens exactly as wide as the specimen: wall particles beyond its edge would push
     // on the corner particles as if material continued there (a stress concentration
     // that fails the corners first). The lateral spreading at peak is far below dx.
     let over = 0.0;
     let n_bottom =
-        fill_rect(&mut p, Kind::Wall, (-over, w + over), (-t, 0.0), dx, material, BOTTOM_PLATEN, |_, _| true);
-    let n_top = fill_rect(&mut p, Kind::Wall, (-over, w + over), (h, h + t), dx, material, TOP_PLATEN, |_, _| true);
+        fill_rect(&mut p, Some(BOTTOM_PLATEN), (-over, w + over), (-t, 0.0), dx, material, |_, _| true);
+    let n_top = fill_rect(&mut p, Some(TOP_PLATEN), (-over, w + over), (h, h + t), dx, material, |_, _| true);
     let v = 0.5 * s.strain_rate * h;
     let n = p.len();
     for i in n - n_top - n_bottom..n {
-        p.vy[i] = if p.normal[i] == TOP_PLATEN { -v } else { v };
+        p.vy[i] = if p.wall[i] == Some(TOP_PLATEN) { -v } else { v };
     }
     if s.confining_pressure > 0.0 {
         for i in 0..p.len() {
@@ -46,7 +46,7 @@ pub fn build(s: &SpecimenScene, material: &Elastic, support: f64) -> Geometry {
             }
         }
     }
-    let top = super::monitors::nearest_solid(&p, 0.5 * w, h);
+    let top = super::lattice::nearest_solid(&p, 0.5 * w, h);
     Geometry {
         particles: p,
         body: Body { x0: 0.0, y0: 0.0, x1: w, y1: h },

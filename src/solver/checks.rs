@@ -63,7 +63,7 @@ mod tests {
     fn names_step_particle_and_quantity() {
         let mut p = Particles::default();
         for k in 0..3 {
-            p.push(Kind::Solid, k as f64, 0.0, 1.0, 1000.0, 1e6, 1e6, [0.0, 0.0]);
+            p.push(None, k as f64, 0.0, 1.0, 1000.0, 1e6, 1e6);
         }
         assert!(check_particles(&p, 7, 0.1).is_ok());
         p.vy[1] = f64::NAN;

@@ -11,11 +11,14 @@
 use super::checks::{self, Divergence};
 use super::constitutive;
 use super::cuts;
-use super::passes::{self, Rate};
+use super::passes::{self, Pass};
+use super::terms::{PairInputs, Rate};
 use super::{Effects, Model, timestep};
-use crate::physics::damping;
-use crate::sph::{Kind, NeighbourList, neighbours, reduce};
-use crate::study::schema::Damping;
+use crate::physics::damping::{self, BodyScale, Damper};
+use crate::physics::fracture::PairMode;
+use crate::physics::walls;
+use crate::sph::reduce::{self, for_each_particle, map_particles};
+use crate::sph::{Kind, NeighbourList, neighbours};
 use rayon::prelude::*;
 
 #[derive(Clone)]
@@ -34,18 +37,16 @@ pub struct Solver {
     rates: Vec<Rate>,
     /// Pass B's per-particle inputs at the current positions and stresses (they do not
     /// depend on velocities), kept for `wall_force`.
-    inputs: passes::PairInputs,
+    inputs: PairInputs,
     sound_speed: Vec<f64>,
-    /// Current damping coefficient c (1/s).
-    pub damping_coefficient: f64,
-    relax_ref: Option<RelaxReference>,
-    ke_prev: f64,
+    damper: Damper,
     /// Neighbour pairs visited so far (both passes), for the cost figures.
     pub pair_visits: u64,
     dt_first: f64,
 }
 
 /// One particle's new state from `update_state`.
+#[derive(Clone, Default)]
 struct Updated {
     rho: f64,
     p: f64,
@@ -55,14 +56,6 @@ struct Updated {
     e: f64,
     shift: f64,
     failure: Option<crate::physics::fracture::Failure>,
-}
-
-/// State at the start of a relaxation, for the Rayleigh-quotient frequency estimate.
-#[derive(Clone)]
-struct RelaxReference {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    acc: Vec<[f64; 2]>,
 }
 
 impl Solver {
@@ -80,6 +73,7 @@ impl Solver {
         let p = &model.particles;
         let sound_speed = (0..n).map(|i| ((p.bulk[i] + 4.0 * p.shear[i] / 3.0) / p.rho0[i]).sqrt()).collect();
         let effects = Effects::of(&model);
+        let model_damping = model.damping;
         let near_fissures = if model.fissures.is_empty() {
             Vec::new()
         } else {
@@ -100,12 +94,10 @@ impl Solver {
             step: 0,
             dt: 0.0,
             acc: vec![[0.0; 2]; n],
-            rates: vec![[0.0; 7]; n],
-            inputs: passes::PairInputs::default(),
+            rates: vec![Rate::default(); n],
+            inputs: PairInputs::default(),
             sound_speed,
-            damping_coefficient: 0.0,
-            relax_ref: None,
-            ke_prev: 0.0,
+            damper: Damper::new(model_damping),
             pair_visits: 0,
             dt_first: 0.0,
         };
@@ -120,46 +112,43 @@ impl Solver {
         timestep::stable_dt(self.model.cfl, self.model.kernel.h, self.model.wave_speed, &p.vx, &p.vy, &self.acc)
     }
 
-    /// Wall stress, then pass B.
+    /// The loops' view of the current state.
+    fn pass(&self) -> Pass<'_> {
+        Pass { model: &self.model, effects: &self.effects, nl: &self.nl, cuts: &self.cuts, dt: self.dt }
+    }
+
+    /// Wall stress and pass B's inputs, then pass B.
     pub fn evaluate_forces(&mut self) {
-        if self.effects.walls {
-            passes::wall_stress(&mut self.model, &self.nl);
-        }
-        self.inputs = passes::pair_inputs(&self.model, &self.nl, &self.cuts);
-        passes::accelerations(&self.model, &self.nl, &self.cuts, &self.inputs, &self.sound_speed, &mut self.acc);
+        self.inputs = passes::prepare(&mut self.model, &self.effects, &self.nl, &self.cuts);
+        let mut acc = std::mem::take(&mut self.acc);
+        self.pass().accelerations(&self.inputs, &self.sound_speed, &mut acc);
+        self.acc = acc;
         self.pair_visits += self.nl.pairs() as u64;
+    }
+
+    fn body_scale(&self) -> BodyScale {
+        BodyScale { wave_speed: self.model.wave_speed, length: self.model.body_length }
     }
 
     /// Marks the current state as the start of a relaxation (adaptive damping measures
     /// the lowest frequency from the displacement since here).
     pub fn begin_relaxation(&mut self) {
-        let p = &self.model.particles;
-        self.relax_ref = Some(RelaxReference { x: p.x.clone(), y: p.y.clone(), acc: self.acc.clone() });
-        self.ke_prev = 0.0;
-        let m = &self.model;
-        self.damping_coefficient = match m.damping {
-            Damping::None => 0.0,
-            Damping::Viscous { coefficient } => coefficient,
-            Damping::Kinetic => 0.0,
-            // First guess: a quarter wave across the body, fixed–free.
-            Damping::Adaptive => 2.0 * std::f64::consts::PI * m.wave_speed / (4.0 * m.body_length),
-        };
+        let body = self.body_scale();
+        self.damper.begin(&self.model.particles, &self.acc, body);
     }
 
     /// Ends quasi-static damping (dynamic runs).
     pub fn end_relaxation(&mut self) {
-        self.relax_ref = None;
-        self.damping_coefficient = match self.model.damping {
-            Damping::Viscous { coefficient } => coefficient,
-            _ => 0.0,
-        };
+        self.damper.end();
+    }
+
+    /// Current damping coefficient c (1/s).
+    pub fn damping_coefficient(&self) -> f64 {
+        self.damper.coefficient
     }
 
     pub fn kinetic_energy(&self) -> f64 {
-        let p = &self.model.particles;
-        reduce::sum(p.len(), |i| {
-            if p.kind[i] == Kind::Solid { 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) } else { 0.0 }
-        })
+        damping::kinetic_energy(&self.model.particles)
     }
 
     /// Elastic strain energy Σ V_i [p²/(2K) + τ:τ/(4G)] over the solid.
@@ -206,7 +195,9 @@ impl Solver {
         let half = 0.5 * dt;
         self.kick(half);
 
-        passes::rates(&self.model, &self.nl, &self.cuts, &mut self.rates);
+        let mut rates = std::mem::take(&mut self.rates);
+        self.pass().rates(&mut rates);
+        self.rates = rates;
         self.pair_visits += self.nl.pairs() as u64;
         self.update_state(dt);
 
@@ -217,14 +208,15 @@ impl Solver {
         self.evaluate_forces();
         self.kick(half);
 
-        self.after_step();
+        let body = self.body_scale();
+        self.damper.after_step(&mut self.model.particles, &self.acc, self.dt, body);
         self.time += dt;
         self.step += 1;
         checks::check_particles(&self.model.particles, self.step, self.time)
     }
 
     fn kick(&mut self, half: f64) {
-        let c = self.damping_coefficient;
+        let c = self.damper.coefficient;
         let p = &mut self.model.particles;
         let acc = &self.acc;
         (p.vx.par_iter_mut(), p.vy.par_iter_mut(), p.kind.par_iter()).into_par_iter().enumerate().for_each(
@@ -242,31 +234,28 @@ impl Solver {
     /// applied afterwards in index order.
     fn update_state(&mut self, dt: f64) {
         let eos = self.model.eos;
-        let energy = self.effects.energy;
+        let energy = self.effects.energy();
         let model = &self.model;
         let rates = &self.rates;
         let p = &model.particles;
-        let updated: Vec<Option<Updated>> = (0..p.len())
-            .into_par_iter()
-            .map(|i| {
-                let fixed_wall = passes::is_fixed_wall(model, i);
-                if p.kind[i] != Kind::Solid && !fixed_wall {
-                    return None;
-                }
-                let r = rates[i];
-                let rho = p.rho[i] + dt * r[0];
-                let (mut txx, mut tyy, mut txy) = (p.txx[i] + dt * r[1], p.tyy[i] + dt * r[2], p.txy[i] + dt * r[3]);
-                let e = if energy { p.e[i] + dt * r[4] } else { p.e[i] };
-                let mut shift = p.p_shift[i];
-                let mut pressure = [eos.pressure(p.bulk[i], rho, p.rho0[i], e) + shift];
-                let failure = if fixed_wall {
-                    None
-                } else {
-                    constitutive::correct(model, i, &mut pressure, &mut txx, &mut tyy, &mut txy, &mut shift, p.xi[i])
-                };
-                Some(Updated { rho, p: pressure[0], txx, tyy, txy, e, shift, failure })
-            })
-            .collect();
+        let updated: Vec<Option<Updated>> = map_particles(p.len(), |i| {
+            if !walls::integrates_stress(p, i) {
+                return None;
+            }
+            let r = rates[i];
+            let rho = p.rho[i] + dt * r.density;
+            let [dtxx, dtyy, dtxy] = r.stress;
+            let (mut txx, mut tyy, mut txy) = (p.txx[i] + dt * dtxx, p.tyy[i] + dt * dtyy, p.txy[i] + dt * dtxy);
+            let e = if energy { p.e[i] + dt * r.energy } else { p.e[i] };
+            let mut shift = p.p_shift[i];
+            let mut pressure = [eos.pressure(p.bulk[i], rho, p.rho0[i], e) + shift];
+            let failure = if p.is_fixed_wall(i) {
+                None
+            } else {
+                constitutive::correct(model, i, &mut pressure, &mut txx, &mut tyy, &mut txy, &mut shift, p.xi[i])
+            };
+            Some(Updated { rho, p: pressure[0], txx, tyy, txy, e, shift, failure })
+        });
         let (time, factor) = (self.time + dt, self.model.gravity_factor * self.model.strength_factor);
         let p = &mut self.model.particles;
         for (i, u) in updated.into_iter().enumerate() {
@@ -288,61 +277,13 @@ impl Solver {
     fn drift(&mut self, dt: f64) {
         let p = &mut self.model.particles;
         let (vx, vy, rates) = (&p.vx, &p.vy, &self.rates);
-        p.x.par_iter_mut().enumerate().for_each(|(i, x)| *x += dt * (vx[i] + rates[i][5]));
-        p.y.par_iter_mut().enumerate().for_each(|(i, y)| *y += dt * (vy[i] + rates[i][6]));
-    }
-
-    /// Damping bookkeeping after the step: kinetic-energy peaks, the adaptive frequency.
-    fn after_step(&mut self) {
-        match self.model.damping {
-            Damping::Kinetic if self.relax_ref.is_some() => {
-                let ke = self.kinetic_energy();
-                if ke < self.ke_prev {
-                    let p = &mut self.model.particles;
-                    for i in 0..p.len() {
-                        if p.kind[i] == Kind::Solid {
-                            p.vx[i] = 0.0;
-                            p.vy[i] = 0.0;
-                        }
-                    }
-                    self.ke_prev = 0.0;
-                } else {
-                    self.ke_prev = ke;
-                }
-            }
-            Damping::Adaptive => {
-                if let Some(r) = &self.relax_ref {
-                    let p = &self.model.particles;
-                    let acc = &self.acc;
-                    let solid = |i: usize| p.kind[i] == Kind::Solid;
-                    let num = reduce::sum(p.len(), |i| {
-                        if !solid(i) {
-                            return 0.0;
-                        }
-                        let (ux, uy) = (p.x[i] - r.x[i], p.y[i] - r.y[i]);
-                        -p.mass[i] * (ux * (acc[i][0] - r.acc[i][0]) + uy * (acc[i][1] - r.acc[i][1]))
-                    });
-                    let den = reduce::sum(p.len(), |i| {
-                        if !solid(i) {
-                            return 0.0;
-                        }
-                        let (ux, uy) = (p.x[i] - r.x[i], p.y[i] - r.y[i]);
-                        p.mass[i] * (ux * ux + uy * uy)
-                    });
-                    let omega_max = 0.5 / self.dt;
-                    let omega_min = 1e-3 * self.model.wave_speed / self.model.body_length;
-                    if let Some(w) = damping::rayleigh_omega(num, den, omega_min, omega_max) {
-                        self.damping_coefficient = 2.0 * w;
-                    }
-                }
-            }
-            _ => {}
-        }
+        for_each_particle(&mut p.x, |i, x| *x += dt * (vx[i] + rates[i].shift[0]));
+        for_each_particle(&mut p.y, |i, y| *y += dt * (vy[i] + rates[i].shift[1]));
     }
 
     /// Force (per unit thickness) that the walls selected by `select` exert on the solid.
     pub fn wall_force(&self, select: impl Fn(usize) -> bool + Sync) -> [f64; 2] {
-        passes::wall_force(&self.model, &self.nl, &self.cuts, &self.inputs, &self.sound_speed, select)
+        self.pass().wall_force(&self.inputs, &self.sound_speed, select)
     }
 
     /// The pairs (i, j), i < j, within the kernel support that interact as intact
@@ -355,7 +296,7 @@ impl Solver {
             for k in self.nl.offsets[i]..self.nl.offsets[i + 1] {
                 let j = self.nl.indices[k] as usize;
                 let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
-                if i < j && r2 < support2 && passes::pair_is_intact(&self.model, &self.cuts, k, i, j) {
+                if i < j && r2 < support2 && self.pass().mode(k, i, j) == PairMode::Full {
                     pairs.push((i, j));
                 }
             }

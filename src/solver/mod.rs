@@ -10,6 +10,8 @@ pub mod integrator;
 pub mod model;
 pub mod passes;
 pub mod relax;
+pub mod status;
+pub mod terms;
 pub mod timestep;
 
 pub use effects::Effects;
@@ -17,3 +19,4 @@ pub use history::History;
 pub use integrator::Solver;
 pub use model::Model;
 pub use relax::{RelaxOutcome, RunOutcome};
+pub use status::RunStatus;

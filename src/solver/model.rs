@@ -8,7 +8,7 @@ use crate::physics::hourglass::HourglassControl;
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::random::fissures::Fissure;
 use crate::sph::{Kernel, Particles};
-use crate::study::schema::Damping;
+use crate::physics::damping::Damping;
 
 /// A point whose displacement is recorded: the particle nearest to it at the start.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,7 +2,7 @@
 //! (dynamic), recording history rows.
 
 use super::checks::Divergence;
-use super::{History, Solver};
+use super::{History, RunStatus, Solver};
 
 /// How a relaxation ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,11 +23,11 @@ pub enum RunOutcome {
 }
 
 impl RunOutcome {
-    pub fn status(&self) -> &'static str {
+    pub fn status(&self) -> RunStatus {
         match self {
-            RunOutcome::Ok => "ok",
-            RunOutcome::NotConverged { .. } => "not_converged",
-            RunOutcome::Diverged(_) => "diverged",
+            RunOutcome::Ok => RunStatus::Ok,
+            RunOutcome::NotConverged { .. } => RunStatus::NotConverged,
+            RunOutcome::Diverged(_) => RunStatus::Diverged,
         }
     }
 
@@ -50,7 +50,7 @@ pub fn record(solver: &Solver, history: &mut History, extra: &[(&str, f64)]) {
         ("time".into(), solver.time),
         ("kinetic_energy".into(), solver.kinetic_energy()),
         ("unbalanced_force_ratio".into(), solver.unbalanced_force_ratio()),
-        ("damping_coefficient".into(), solver.damping_coefficient),
+        ("damping_coefficient".into(), solver.damping_coefficient()),
     ];
     for (k, m) in solver.model.monitors.iter().enumerate() {
         let d = solver.monitor_displacement(k);

@@ -5,8 +5,8 @@
 //!
 //! The paper's Eq. 1 leaves the kernel open; physics-notes.md gives these forms.
 
-use crate::study::schema::KernelKind;
 use std::f64::consts::PI;
+use serde::{Deserialize, Serialize};
 
 /// A kernel with its smoothing length baked in.
 #[derive(Debug, Clone, Copy)]
@@ -109,6 +109,13 @@ impl Kernel {
         };
         self.norm_dw * dwdq_over / r
     }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelKind {
+    CubicSpline,
+    WendlandC2,
 }
 
 #[cfg(test)]

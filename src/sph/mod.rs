@@ -7,4 +7,4 @@ pub mod reduce;
 
 pub use kernel::Kernel;
 pub use neighbours::NeighbourList;
-pub use particles::{Kind, Particles, State};
+pub use particles::{Kind, Particles, State, WallKind};

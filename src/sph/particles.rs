@@ -7,9 +7,19 @@
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     Solid,
-    /// A wall particle: moves with its prescribed velocity, carries an extrapolated
-    /// stress. `roller` walls transmit only forces along their normal (free slip).
+    /// A wall particle: moves with its prescribed velocity; how it holds the body is
+    /// its [`WallKind`].
     Wall,
+}
+
+/// How a wall particle holds the body (physics::walls).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WallKind {
+    /// No slip: integrates its own stress from its velocity gradient like the solid.
+    Fixed,
+    /// Free slip: takes the solid's extrapolated stress and transmits only the force
+    /// component along its unit `normal` (pointing into the body).
+    Roller { normal: [f64; 2] },
 }
 
 /// Fracture state of a particle (intact until a criterion fires).
@@ -53,9 +63,9 @@ pub struct Particles {
     /// Specific internal energy (only evolved with Mie–Grüneisen).
     pub e: Vec<f64>,
     pub kind: Vec<Kind>,
-    /// Unit normal of a roller wall particle (pointing into the body); (0, 0) for a
-    /// fixed wall or a solid particle.
-    pub normal: Vec<[f64; 2]>,
+    /// How each wall particle holds the body; `None` for solid particles (exactly
+    /// where `kind` is `Solid`).
+    pub wall: Vec<Option<WallKind>>,
     /// Bulk modulus K and shear modulus G per particle (heterogeneity may vary them).
     pub bulk: Vec<f64>,
     pub shear: Vec<f64>,
@@ -86,9 +96,10 @@ impl Particles {
         self.x.is_empty()
     }
 
-    /// Adds a particle at rest with zero stress.
+    /// Adds a particle at rest with zero stress: a solid one for `wall: None`.
     #[allow(clippy::too_many_arguments)]
-    pub fn push(&mut self, kind: Kind, x: f64, y: f64, mass: f64, rho0: f64, bulk: f64, shear: f64, normal: [f64; 2]) {
+    pub fn push(&mut self, wall: Option<WallKind>, x: f64, y: f64, mass: f64, rho0: f64, bulk: f64, shear: f64) {
+        let kind = if wall.is_some() { Kind::Wall } else { Kind::Solid };
         self.x.push(x);
         self.y.push(y);
         self.vx.push(0.0);
@@ -104,7 +115,7 @@ impl Particles {
         self.txy.push(0.0);
         self.e.push(0.0);
         self.kind.push(kind);
-        self.normal.push(normal);
+        self.wall.push(wall);
         self.bulk.push(bulk);
         self.shear.push(shear);
         self.xi.push(1.0);
@@ -120,6 +131,21 @@ impl Particles {
 
     pub fn is_solid(&self, i: usize) -> bool {
         self.kind[i] == Kind::Solid
+    }
+
+    /// A fixed (no-slip) wall particle.
+    #[inline]
+    pub fn is_fixed_wall(&self, i: usize) -> bool {
+        self.wall[i] == Some(WallKind::Fixed)
+    }
+
+    /// The inward unit normal of a roller wall particle (`None` for others).
+    #[inline(always)]
+    pub fn roller_normal(&self, i: usize) -> Option<[f64; 2]> {
+        match self.wall[i] {
+            Some(WallKind::Roller { normal }) => Some(normal),
+            _ => None,
+        }
     }
 
     pub fn count(&self, kind: Kind) -> usize {
@@ -155,7 +181,7 @@ impl Particles {
         apply(&mut self.txy, order);
         apply(&mut self.e, order);
         apply(&mut self.kind, order);
-        apply(&mut self.normal, order);
+        apply(&mut self.wall, order);
         apply(&mut self.bulk, order);
         apply(&mut self.shear, order);
         apply(&mut self.xi, order);

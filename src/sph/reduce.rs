@@ -1,5 +1,6 @@
-//! Deterministic parallel reductions.
+//! Deterministic parallel loops and reductions.
 //!
+//! Per-particle loops write each particle's own slot, so they are exact in any order.
 //! rayon's `sum()` splits work by thread count, so floating-point sums change with the
 //! number of threads. These helpers sum fixed-size chunks in parallel and then the
 //! chunk totals in order: the result is bit-identical for any thread count.
@@ -26,6 +27,23 @@ pub fn sum<F: Fn(usize) -> f64 + Sync>(n: usize, f: F) -> f64 {
 /// max f(i) for i in 0..n (max is order-independent, so a plain parallel max is exact).
 pub fn max<F: Fn(usize) -> f64 + Sync + Send>(n: usize, f: F) -> f64 {
     (0..n).into_par_iter().map(f).reduce(|| f64::NEG_INFINITY, f64::max)
+}
+
+/// `f(i, &mut out[i])` for every particle: in parallel, or serially on one thread
+/// (rayon's scheduling is pure overhead there). The same arithmetic either way.
+pub fn for_each_particle<T: Send>(out: &mut [T], f: impl Fn(usize, &mut T) + Sync + Send) {
+    if rayon::current_num_threads() == 1 {
+        out.iter_mut().enumerate().for_each(|(i, o)| f(i, o));
+    } else {
+        out.par_iter_mut().enumerate().for_each(|(i, o)| f(i, o));
+    }
+}
+
+/// `f(i)` for every one of `n` particles, collected in index order.
+pub fn map_particles<T: Send + Default + Clone>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    let mut out = vec![T::default(); n];
+    for_each_particle(&mut out, |i, o| *o = f(i));
+    out
 }
 
 #[cfg(test)]

@@ -15,11 +15,11 @@
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, Verdict};
-use crate::solver::Solver;
+use crate::solver::{RunStatus, Solver};
 use crate::solver::constitutive::Constitutive;
 use crate::solver::relax;
 use crate::sph::{Kind, State};
-use crate::study::schema::Analysis;
+use super::settings::Analysis;
 use std::time::Instant;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,8 +51,8 @@ pub struct Level {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct StabilityResult {
-    /// `ok`, `no_failure`, `unstable_at_start` or `diverged`.
-    pub status: &'static str,
+    /// `Ok`, `NoFailure`, `UnstableAtStart` or `Diverged`.
+    pub status: RunStatus,
     pub message: String,
     pub sf: Option<f64>,
     pub sf_low: Option<f64>,
@@ -186,7 +186,7 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
     };
     let diverged = diverged_first;
     let mut levels: Vec<Level> = first.into_iter().collect();
-    let result = |status: &'static str,
+    let result = |status: RunStatus,
                   message: String,
                   low: Option<f64>,
                   high: Option<f64>,
@@ -207,11 +207,11 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
         }
     };
     if let Some(msg) = diverged {
-        return result("diverged", msg, None, None, levels, solver);
+        return result(RunStatus::Diverged, msg, None, None, levels, solver);
     }
     if verdict == Verdict::Failed {
         return result(
-            "unstable_at_start",
+            RunStatus::UnstableAtStart,
             format!("the slope is not stable at the starting factor {}", analysis.start),
             None,
             Some(analysis.start),
@@ -225,7 +225,7 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
         // far the loose surface particles settle, which the displacement criterion can
         // mistake for a failure.)
         return result(
-            "no_failure",
+            RunStatus::NoFailure,
             format!(
                 "stable at the starting factor {} and gravity cannot fail it (no cohesion, no tensile strength): reported at analysis.max_factor = {}",
                 analysis.start, analysis.max_factor
@@ -250,7 +250,7 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
                 low_state = solver.clone();
                 if f >= analysis.max_factor {
                     return result(
-                        "no_failure",
+                        RunStatus::NoFailure,
                         format!("stable up to analysis.max_factor = {}", analysis.max_factor),
                         Some(low),
                         None,
@@ -290,5 +290,5 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
     // The snapshot shows the failure mechanism; a level that blew up is not worth
     // showing, so then the last stable state is kept.
     *solver = failed_state.unwrap_or(low_state);
-    result("ok", String::new(), Some(low), Some(high), levels, solver)
+    result(RunStatus::Ok, String::new(), Some(low), Some(high), levels, solver)
 }

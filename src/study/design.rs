@@ -22,7 +22,7 @@ use crate::study::error::{ErrorKind, Location, Placer, Problem, Source, StudyErr
 use crate::study::overrides::{get_path, segments, set_path};
 use crate::study::schema::{Design, Study};
 use crate::study::seeds::{MAX_REPLICATES, MAX_SAMPLES, run_seed};
-use crate::study::validate::{B, Checker};
+use crate::study::checker::{B, Checker};
 use crate::study::validate_material::check_random;
 use crate::study::{LoadedStudy, sampling, typed, validate};
 
@@ -257,7 +257,7 @@ pub(crate) fn fill_template(value: &Value) -> (Value, Vec<(String, String)>) {
     }
     for (key, path, v) in candidates {
         // Only inside sections the template has: a design does not invent a section.
-        let parent = crate::study::error::parent_path(&key).unwrap_or("");
+        let parent = crate::study::load::parent_path(&key).unwrap_or("");
         if let Some(v) = v
             && get_path(value, &key).is_none()
             && (parent.is_empty() || get_path(value, parent).is_some_and(Value::is_object))
@@ -313,7 +313,7 @@ fn run_context(run: u64, case: u64, sample: Option<u64>, params: &[(String, Valu
 /// A parameter value as the user would write it (`1e8`, not `100000000.0`).
 fn show(v: &Value) -> String {
     match v {
-        Value::Number(n) if n.is_f64() => crate::study::validate::num(n.as_f64().unwrap_or(f64::NAN)),
+        Value::Number(n) if n.is_f64() => crate::study::checker::num(n.as_f64().unwrap_or(f64::NAN)),
         other => other.to_string(),
     }
 }

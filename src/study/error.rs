@@ -8,7 +8,7 @@
 
 use std::fmt;
 
-use crate::study::load::LineMap;
+use crate::study::load::{LineMap, parent_path};
 
 /// What kind of problem a diagnostic reports; lets callers (exit codes, tests) tell a
 /// missing file from a bad value without parsing the message.
@@ -135,14 +135,6 @@ impl Problem {
 /// `monitors[0].at` inside `monitors`, but `materials` is not inside `material`).
 pub(crate) fn is_within(path: &str, key: &str) -> bool {
     key.is_empty() || path == key || (path.starts_with(key) && matches!(path.as_bytes()[key.len()], b'.' | b'['))
-}
-
-/// The enclosing key of a path: `a.b[2].c` → `a.b[2]` → `a.b` → `a` → ``.
-pub(crate) fn parent_path(path: &str) -> Option<&str> {
-    if path.is_empty() {
-        return None;
-    }
-    Some(path.rfind(['.', '[']).map_or("", |i| &path[..i]))
 }
 
 /// A value that did not come from the file's own text: a `--set` override or a design

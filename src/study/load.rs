@@ -39,7 +39,7 @@ impl LineMap {
             if let Some(l) = self.get(p) {
                 return Some(l);
             }
-            cur = crate::study::error::parent_path(p);
+            cur = parent_path(p);
         }
         None
     }
@@ -64,6 +64,14 @@ pub(crate) struct YamlError {
     pub line: usize,
     pub col: usize,
     pub message: String,
+}
+
+/// The enclosing key of a path: `a.b[2].c` → `a.b[2]` → `a.b` → `a` → ``.
+pub(crate) fn parent_path(path: &str) -> Option<&str> {
+    if path.is_empty() {
+        return None;
+    }
+    Some(path.rfind(['.', '[']).map_or("", |i| &path[..i]))
 }
 
 /// Parses one YAML document into a JSON value and the lines of its keys.

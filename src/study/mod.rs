@@ -20,6 +20,7 @@
 //! sampled `material.cohesion`, a `material.density` given only in the grid): the typed
 //! template then holds the first grid value, or the distribution's mean.
 
+mod checker;
 mod design;
 mod error;
 mod load;

@@ -9,6 +9,15 @@
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+pub use crate::physics::damping::Damping;
+pub use crate::physics::fracture::{Coupling, DamagedContact};
+pub use crate::random::dist::{DIST_FORMS, Dist, RandomDist};
+use crate::random::dist::describe_inner_path;
+pub use crate::random::fissures::{FissureGenerator, Fissures};
+pub use crate::random::heterogeneity::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
+pub use crate::sph::kernel::KernelKind;
+pub use crate::stability::settings::{Analysis, AnalysisMethod};
+
 /// One study: a scene, a material, the physics switches, and optionally a design that
 /// expands it into many runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -290,12 +299,6 @@ impl Default for Numerics {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum KernelKind {
-    CubicSpline,
-    WendlandC2,
-}
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -310,22 +313,6 @@ impl Default for ArtificialViscosity {
     }
 }
 
-/// Damping for quasi-static states. Only applied while relaxing to equilibrium; a
-/// dynamic run (`run.end_time`) is undamped unless `viscous` is given explicitly.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Damping {
-    /// No damping.
-    None,
-    /// Mass-proportional viscous damping c = 2·ω̂ with ω̂ the lowest frequency,
-    /// estimated each step by a Rayleigh quotient (adaptive dynamic relaxation,
-    /// Underwood 1983).
-    Adaptive,
-    /// Kinetic damping: all velocities are zeroed whenever the kinetic energy peaks.
-    Kinetic,
-    /// Mass-proportional viscous damping with a fixed coefficient (1/s).
-    Viscous { coefficient: f64 },
-}
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -364,192 +351,24 @@ pub struct Fracture {
     pub damaged: DamagedContact,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Coupling {
-    /// Eq. 6 literally: particle i's sums use ξ_i·∇W.
-    Paper,
-    /// Each pair weighted by ξ_i·ξ_j: momentum-conserving.
-    Pairwise,
-}
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum DamagedContact {
-    /// A broken pair still pushes (compressive pressure only), never pulls or shears.
-    #[default]
-    Contact,
-    /// A broken pair does nothing at all.
-    None,
-}
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Heterogeneity {
-    /// Weibull shape (homogeneity index) m.
-    pub weibull_m: f64,
-    pub properties: Vec<HeterogeneousProperty>,
-    /// Whether the material's value is the Weibull scale x0 or its mean.
-    pub mean_is: WeibullMeanIs,
-}
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum HeterogeneousProperty {
-    YoungsModulus,
-    Cohesion,
-    TensileStrength,
-    FrictionAngle,
-}
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WeibullMeanIs {
-    /// The material value is the scale x0 of Eq. 14 (the paper's wording).
-    Scale,
-    /// The material value is the mean; the scale is mean/Γ(1 + 1/m).
-    Mean,
-}
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Fissures {
-    /// Fissures per m² of the generation region (Q); exclusive with `count`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub density: Option<f64>,
-    /// Number of fissures N; exclusive with `density`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub count: Option<u64>,
-    /// Fissure length fl (m).
-    pub length: Dist,
-    /// Dip θ (degrees from horizontal, counter-clockwise).
-    pub dip: Dist,
-    /// Generation region [[x0, y0], [x1, y1]]; default: the body's bounding box.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub region: Option<[[f64; 2]; 2]>,
-    #[serde(default)]
-    pub generator: FissureGenerator,
-}
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum FissureGenerator {
-    /// Eq. 10 with MINSTD constants (a = 16807, c = 0, M = 2³¹ − 1): the paper's method.
-    Lcg,
-    /// ChaCha8 sub-stream of the run seed (default).
-    #[default]
-    Chacha,
-}
 
-/// A value or a distribution: `20.0`, `{normal: {mean, sd}}`, `{uniform: {min, max}}`,
-/// `{lognormal: {mean, sd}}` (mean and sd of the value itself, not of its log).
-///
-/// Serialized untagged; deserialized by hand (below) because serde's untagged enums
-/// only say "did not match any variant", which tells a user nothing.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum Dist {
-    Constant(f64),
-    Random(RandomDist),
-}
 
-/// The forms a `Dist` accepts, quoted in its error messages.
-pub const DIST_FORMS: &str = "a number (e.g. 20.0), {normal: {mean: .., sd: ..}}, \
-{uniform: {min: .., max: ..}} or {lognormal: {mean: .., sd: ..}}";
 
-impl<'de> Deserialize<'de> for Dist {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let value = serde_json::Value::deserialize(d)?;
-        match &value {
-            serde_json::Value::Number(n) => {
-                n.as_f64().map(Dist::Constant).ok_or_else(|| D::Error::custom(format!("{n} is not a finite number")))
-            }
-            serde_json::Value::Object(_) => match serde_path_to_error::deserialize(&value) {
-                Ok(r) => Ok(Dist::Random(r)),
-                Err(e) => Err(D::Error::custom(format!(
-                    "invalid distribution ({}{}); accepted: {DIST_FORMS}",
-                    describe_inner_path(e.path()),
-                    e.inner()
-                ))),
-            },
-            other => Err(D::Error::custom(format!("invalid distribution {other}; accepted: {DIST_FORMS}"))),
-        }
-    }
-}
 
-/// `normal.sdd: ` for an error inside a distribution or point, so that the user sees
-/// where inside the flow mapping it is.
-fn describe_inner_path(path: &serde_path_to_error::Path) -> String {
-    let p = path.to_string();
-    if p == "." || p == "?" { String::new() } else { format!("{p}: ") }
-}
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum RandomDist {
-    Normal { mean: f64, sd: f64 },
-    Uniform { min: f64, max: f64 },
-    Lognormal { mean: f64, sd: f64 },
-}
 
 // ---------------------------------------------------------------------------------
 // Stability analysis and monitors
 // ---------------------------------------------------------------------------------
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Analysis {
-    pub method: AnalysisMethod,
-    /// First factor tried.
-    #[serde(default = "default_start")]
-    pub start: f64,
-    /// Increment between levels before the first failure.
-    #[serde(default = "default_step")]
-    pub step: f64,
-    /// Bisection ends when sf_high − sf_low ≤ tolerance.
-    #[serde(default = "default_tolerance")]
-    pub tolerance: f64,
-    /// Factor at which the search gives up with status `no_failure`.
-    #[serde(default = "default_max_factor")]
-    pub max_factor: f64,
-    /// A level fails when the crest moves more than this many particle spacings during
-    /// it, converged or not (`stability::failure`).
-    #[serde(default = "default_failure_displacement")]
-    pub failure_displacement: f64,
-    /// A non-converged level also fails when the crest moved more than this many
-    /// spacings in the last quarter of the relaxation and at least 0.9 times as much as
-    /// in the quarter before (still moving, not settling).
-    #[serde(default = "default_failure_creep")]
-    pub failure_creep: f64,
-}
 
-fn default_start() -> f64 {
-    1.0
-}
-fn default_step() -> f64 {
-    0.5
-}
-fn default_tolerance() -> f64 {
-    0.01
-}
-fn default_max_factor() -> f64 {
-    100.0
-}
-fn default_failure_displacement() -> f64 {
-    0.2
-}
-fn default_failure_creep() -> f64 {
-    0.05
-}
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AnalysisMethod {
-    GravityIncrease,
-    StrengthReduction,
-    None,
-}
 
 /// `crest` (the slope's crest edge), `tip` (the plate's tip), `top` (a column's or a
 /// specimen's top centre), or a named point.

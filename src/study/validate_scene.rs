@@ -6,7 +6,7 @@
 //! cannot carry a stress gradient (bending of the plate, the stress of a column).
 
 use crate::study::schema::{Scene, SlopeScene};
-use crate::study::validate::{B, Checker, approx, num};
+use crate::study::checker::{B, Checker, approx, num};
 
 pub(crate) fn check_scene(c: &mut Checker, scene: &Scene) {
     let res = scene.resolution();
