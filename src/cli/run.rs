@@ -72,7 +72,11 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
         wrote.extend(pictures);
         println!("wrote {}/{{{}}}", out.display(), wrote.join(", "));
     }
-    Ok(if matches!(result.status(), RunStatus::Ok | RunStatus::NoFailure) { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if matches!(result.status(), RunStatus::Ok | RunStatus::NoFailure) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 /// The shard from `--shard`, else from the SLURM array variables, else everything.

@@ -95,13 +95,21 @@ impl HourglassControl {
     /// The acceleration of solid i from solid j: `fs` are the deformation gradients of
     /// `deformation_gradient`, one per particle.
     #[inline]
-    pub fn pair_acceleration(&self, p: &Particles, kernel: &Kernel, fs: &[VelocityGradient], i: usize, j: usize) -> [f64; 2] {
+    pub fn pair_acceleration(
+        &self,
+        p: &Particles,
+        kernel: &Kernel,
+        fs: &[VelocityGradient],
+        i: usize,
+        j: usize,
+    ) -> [f64; 2] {
         let big = [p.x_ref[j] - p.x_ref[i], p.y_ref[j] - p.y_ref[i]];
         let r0 = (big[0] * big[0] + big[1] * big[1]).sqrt();
         if r0 >= kernel.support() {
             return [0.0; 2];
         }
-        let side = |k: usize| Side { f: &fs[k], volume: p.mass[k] / p.rho0[k], youngs: youngs_modulus(p.bulk[k], p.shear[k]) };
+        let side =
+            |k: usize| Side { f: &fs[k], volume: p.mass[k] / p.rho0[k], youngs: youngs_modulus(p.bulk[k], p.shear[k]) };
         let f = self.pair_force(side(i), side(j), [p.x[j] - p.x[i], p.y[j] - p.y[i]], big, kernel.w(r0));
         [f[0] / p.mass[i], f[1] / p.mass[i]]
     }

@@ -92,7 +92,11 @@ impl Extrapolation {
 
     /// (stress, slip velocity); the wall's own velocity without solid neighbours.
     pub fn finish(&self, p: &Particles, w: usize) -> ([f64; 4], [f64; 2]) {
-        let slip = if self.sum_w > 0.0 { [self.sum_v[0] / self.sum_w, self.sum_v[1] / self.sum_w] } else { [p.vx[w], p.vy[w]] };
+        let slip = if self.sum_w > 0.0 {
+            [self.sum_v[0] / self.sum_w, self.sum_v[1] / self.sum_w]
+        } else {
+            [p.vx[w], p.vy[w]]
+        };
         (self.stress.finish(), slip)
     }
 }

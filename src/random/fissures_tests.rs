@@ -1,8 +1,8 @@
 //! Tests of `fissures.rs` (kept apart to keep that file short).
 
 use super::*;
-use crate::random::lcg::MINSTD_M;
 use crate::random::dist::{Dist, RandomDist};
+use crate::random::lcg::MINSTD_M;
 
 fn spec(count: u64, length: Dist, dip: Dist, generator: FissureGenerator) -> Fissures {
     Fissures { density: None, count: Some(count), length, dip, region: None, generator }

@@ -69,7 +69,6 @@ impl UniformSource for Minstd {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

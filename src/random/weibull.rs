@@ -16,8 +16,8 @@
 //! does not change this one's field.
 
 use super::dist::UniformSource;
-use super::streams::{Stream, rng_for};
 use super::heterogeneity::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
+use super::streams::{Stream, rng_for};
 use std::collections::BTreeMap;
 
 /// Lanczos coefficients, g = 7, n = 9 (Numerical Recipes / Godfrey); relative error

@@ -85,9 +85,25 @@ pub fn build(s: &SlopeScene, material: &Elastic, support: f64) -> Geometry {
     let h_right = height_at(x1 - 0.5 * dx);
     fill_rect(&mut p, Some(WallKind::Fixed), (x0 - t, x1 + t), (y0 - t, y0), dx, material, |_, _| true);
     if h_left > y0 {
-        fill_rect(&mut p, Some(WallKind::Roller { normal: [1.0, 0.0] }), (x0 - t, x0), (y0, snap(h_left, y0, dx)), dx, material, |_, _| true);
+        fill_rect(
+            &mut p,
+            Some(WallKind::Roller { normal: [1.0, 0.0] }),
+            (x0 - t, x0),
+            (y0, snap(h_left, y0, dx)),
+            dx,
+            material,
+            |_, _| true,
+        );
     }
-    fill_rect(&mut p, Some(WallKind::Roller { normal: [-1.0, 0.0] }), (x1, x1 + t), (y0, snap(h_right, y0, dx)), dx, material, |_, _| true);
+    fill_rect(
+        &mut p,
+        Some(WallKind::Roller { normal: [-1.0, 0.0] }),
+        (x1, x1 + t),
+        (y0, snap(h_right, y0, dx)),
+        dx,
+        material,
+        |_, _| true,
+    );
     let crest_particle = super::lattice::nearest_solid(&p, crest[0], crest[1]);
     Geometry {
         particles: p,

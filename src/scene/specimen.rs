@@ -29,8 +29,7 @@ pub fn build(s: &SpecimenScene, material: &Elastic, support: f64) -> Geometry {
     // on the corner particles as if material continued there (a stress concentration
     // that fails the corners first). The lateral spreading at peak is far below dx.
     let over = 0.0;
-    let n_bottom =
-        fill_rect(&mut p, Some(BOTTOM_PLATEN), (-over, w + over), (-t, 0.0), dx, material, |_, _| true);
+    let n_bottom = fill_rect(&mut p, Some(BOTTOM_PLATEN), (-over, w + over), (-t, 0.0), dx, material, |_, _| true);
     let n_top = fill_rect(&mut p, Some(TOP_PLATEN), (-over, w + over), (h, h + t), dx, material, |_, _| true);
     let v = 0.5 * s.strain_rate * h;
     let n = p.len();

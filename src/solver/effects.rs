@@ -59,7 +59,9 @@ pub enum Prepared {
 pub enum PairTerm {
     /// σ_i/ρ_i² + σ_j/ρ_j² on intact pairs (Eq. 7), through the corrected kernel
     /// gradient with the kernel correction.
-    Stress { corrected: bool },
+    Stress {
+        corrected: bool,
+    },
     /// The compressive contact pressure of broken pairs (physics::fracture).
     DamagedContact,
     ArtificialStress(ArtificialStress),
@@ -106,8 +108,11 @@ impl Effects {
         let correct = model.kernel_correction;
         let energy = model.eos.needs_energy();
         let xsph = (model.xsph > 0.0).then_some(RateTerm::Xsph(Xsph { epsilon: model.xsph }));
-        let kinematics: &[RateTerm] =
-            if correct { &[RateTerm::CorrectedKinematics] } else { &[RateTerm::Continuity, RateTerm::VelocityGradient] };
+        let kinematics: &[RateTerm] = if correct {
+            &[RateTerm::CorrectedKinematics]
+        } else {
+            &[RateTerm::Continuity, RateTerm::VelocityGradient]
+        };
         let per_particle = [Some(RateTerm::Jaumann), energy.then_some(RateTerm::Energy)];
         let rates = kinematics.iter().copied().chain(per_particle.into_iter().flatten()).chain(xsph).collect();
         let keeps_contact = model.fracture.is_some_and(|f| f.keeps_contact());

@@ -2,13 +2,13 @@
 
 use super::constitutive::Constitutive;
 use crate::physics::artificial_stress::ArtificialStress;
+use crate::physics::damping::Damping;
 use crate::physics::eos::EquationOfState;
 use crate::physics::fracture::FractureCoupling;
 use crate::physics::hourglass::HourglassControl;
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::random::fissures::Fissure;
 use crate::sph::{Kernel, Particles};
-use crate::physics::damping::Damping;
 
 /// A point whose displacement is recorded: the particle nearest to it at the start.
 #[derive(Debug, Clone, PartialEq)]

@@ -83,13 +83,17 @@ impl Pass<'_> {
         let (kernel, need_w) = (self.model.kernel, self.effects.rates_need_w());
         let inv_rho_i = 1.0 / p.rho[i];
         let mut s = RateSums::default();
-        self.neighbours(i, |m| damaged || m == PairMode::Full, |j, dx, dy, r2| {
-            let r = r2.sqrt();
-            let (w, f) = if need_w { kernel.w_and_grad_factor(r) } else { (0.0, kernel.grad_factor(r)) };
-            let (vx, vy) = walls::relative_velocity(p, &self.model.slip_velocity, i, j);
-            let q = RatePair { i, j, dx, dy, w, gx: f * dx, gy: f * dy, vx, vy, inv_rho_i };
-            terms.iter().for_each(|t| t.add(p, vol, &q, &mut s));
-        });
+        self.neighbours(
+            i,
+            |m| damaged || m == PairMode::Full,
+            |j, dx, dy, r2| {
+                let r = r2.sqrt();
+                let (w, f) = if need_w { kernel.w_and_grad_factor(r) } else { (0.0, kernel.grad_factor(r)) };
+                let (vx, vy) = walls::relative_velocity(p, &self.model.slip_velocity, i, j);
+                let q = RatePair { i, j, dx, dy, w, gx: f * dx, gy: f * dy, vx, vy, inv_rho_i };
+                terms.iter().for_each(|t| t.add(p, vol, &q, &mut s));
+            },
+        );
         let mut rate = Rate::default();
         terms.iter().for_each(|t| t.finish(p, i, &mut s, &mut rate));
         rate.density = s.drho;
@@ -112,14 +116,20 @@ impl Pass<'_> {
                 Prepared::CorrectionMatrix => {
                     inputs.correction = map_particles(n, |i| {
                         let (mut m, inv_rho_i) = (Moment::default(), 1.0 / p.rho[i]);
-                        self.neighbours(i, |m| m == PairMode::Full, |j, dx, dy, r2| {
-                            let f = kernel.grad_factor(r2.sqrt());
-                            m.add(p.mass[j] * inv_rho_i, (dx, dy), (f * dx, f * dy));
-                        });
+                        self.neighbours(
+                            i,
+                            |m| m == PairMode::Full,
+                            |j, dx, dy, r2| {
+                                let f = kernel.grad_factor(r2.sqrt());
+                                m.add(p.mass[j] * inv_rho_i, (dx, dy), (f * dx, f * dy));
+                            },
+                        );
                         m.correction_matrix()
                     })
                 }
-                Prepared::DeformationGradient => inputs.deformation = map_particles(n, |i| self.deformation_gradient(i)),
+                Prepared::DeformationGradient => {
+                    inputs.deformation = map_particles(n, |i| self.deformation_gradient(i))
+                }
             }
         }
         inputs

@@ -72,7 +72,9 @@ impl RateTerm {
         match self {
             RateTerm::Continuity | RateTerm::VelocityGradient => {}
             RateTerm::CorrectedKinematics => (s.grad, s.drho) = s.corrected.finish(p.rho[i]),
-            RateTerm::Jaumann => out.stress = stress_rate::jaumann_rate(p.shear[i], &s.grad, p.txx[i], p.tyy[i], p.txy[i]),
+            RateTerm::Jaumann => {
+                out.stress = stress_rate::jaumann_rate(p.shear[i], &s.grad, p.txx[i], p.tyy[i], p.txy[i])
+            }
             RateTerm::Energy => out.energy = energy::specific_energy_rate(p.stress(i), s.grad.strain_rate(), p.rho[i]),
             RateTerm::Xsph(x) => out.shift = x.correction(s.xsph),
         }

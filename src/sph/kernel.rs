@@ -5,8 +5,8 @@
 //!
 //! The paper's Eq. 1 leaves the kernel open; physics-notes.md gives these forms.
 
-use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 /// A kernel with its smoothing length baked in.
 #[derive(Debug, Clone, Copy)]

@@ -15,11 +15,11 @@
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, Verdict};
-use crate::solver::{RunStatus, Solver};
+use super::settings::Analysis;
 use crate::solver::constitutive::Constitutive;
 use crate::solver::relax;
+use crate::solver::{RunStatus, Solver};
 use crate::sph::{Kind, State};
-use super::settings::Analysis;
 use std::time::Instant;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -18,11 +18,11 @@
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 
+use crate::study::checker::{B, Checker};
 use crate::study::error::{ErrorKind, Location, Placer, Problem, Source, StudyError, is_within};
 use crate::study::overrides::{get_path, segments, set_path};
 use crate::study::schema::{Design, Study};
 use crate::study::seeds::{MAX_REPLICATES, MAX_SAMPLES, run_seed};
-use crate::study::checker::{B, Checker};
 use crate::study::validate_material::check_random;
 use crate::study::{LoadedStudy, sampling, typed, validate};
 

@@ -11,8 +11,8 @@ use std::collections::BTreeMap;
 
 pub use crate::physics::damping::Damping;
 pub use crate::physics::fracture::{Coupling, DamagedContact};
-pub use crate::random::dist::{DIST_FORMS, Dist, RandomDist};
 use crate::random::dist::describe_inner_path;
+pub use crate::random::dist::{DIST_FORMS, Dist, RandomDist};
 pub use crate::random::fissures::{FissureGenerator, Fissures};
 pub use crate::random::heterogeneity::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
 pub use crate::sph::kernel::KernelKind;
@@ -299,7 +299,6 @@ impl Default for Numerics {
     }
 }
 
-
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ArtificialViscosity {
@@ -312,7 +311,6 @@ impl Default for ArtificialViscosity {
         ArtificialViscosity { alpha: 1.0, beta: 1.0 }
     }
 }
-
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -351,24 +349,9 @@ pub struct Fracture {
     pub damaged: DamagedContact,
 }
 
-
-
-
-
-
-
-
-
-
-
-
-
 // ---------------------------------------------------------------------------------
 // Stability analysis and monitors
 // ---------------------------------------------------------------------------------
-
-
-
 
 /// `crest` (the slope's crest edge), `tip` (the plate's tip), `top` (a column's or a
 /// specimen's top centre), or a named point.

@@ -13,11 +13,11 @@
 
 use std::collections::BTreeSet;
 
+use crate::study::checker::{B, Checker, model_name};
 use crate::study::error::Problem;
 use crate::study::schema::{
     Analysis, AnalysisMethod, Damping, MaterialModel, Monitor, NamedMonitor, Numerics, RunControl, Scene, Study, Until,
 };
-use crate::study::checker::{B, Checker, model_name};
 use crate::study::validate_material::{check_fissures, check_heterogeneity, check_material};
 
 /// All problems of a study (template or resolved run); empty when it is valid.

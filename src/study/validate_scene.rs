@@ -5,8 +5,8 @@
 //! that the thinnest part of the body has at least three particles across it; fewer
 //! cannot carry a stress gradient (bending of the plate, the stress of a column).
 
-use crate::study::schema::{Scene, SlopeScene};
 use crate::study::checker::{B, Checker, approx, num};
+use crate::study::schema::{Scene, SlopeScene};
 
 pub(crate) fn check_scene(c: &mut Checker, scene: &Scene) {
     let res = scene.resolution();
