@@ -11,6 +11,8 @@ pub mod model;
 pub mod nonlocal;
 pub mod passes;
 pub mod relax;
+pub mod status;
+pub mod terms;
 pub mod timestep;
 
 pub use effects::Effects;
@@ -18,3 +20,4 @@ pub use history::History;
 pub use integrator::Solver;
 pub use model::Model;
 pub use relax::{RelaxOutcome, RunOutcome};
+pub use status::RunStatus;

@@ -21,14 +21,10 @@ pub struct NonlocalNeighbours {
 }
 
 impl NonlocalNeighbours {
-    /// The averaging list of a model whose brittle material asks for a nonlocal
-    /// strength; `None` otherwise (the effect is then not assembled at all).
-    pub fn of(model: &Model, skin: f64) -> Option<NonlocalNeighbours> {
-        let length = model.nonlocal_length?;
-        if model.constitutive != constitutive::Constitutive::Brittle {
-            return None;
-        }
-        let radius = nonlocal_strength::radius(length);
+    /// The averaging list for the critical distance ℓ = `length`, when the solver's
+    /// effects hold the nonlocal strength (`None`: nothing is built).
+    pub fn of(model: &Model, length: Option<f64>, skin: f64) -> Option<NonlocalNeighbours> {
+        let radius = nonlocal_strength::radius(length?);
         let p = &model.particles;
         let list = NeighbourList::build(&p.x, &p.y, radius, skin);
         let near_fissures =
