@@ -26,14 +26,13 @@ fn failure_stress(overrides: &[&str]) -> f64 {
 /// correction gives 4.30 MPa, the criterion's own continuum answer for a periodic row
 /// of such cracks 4.0 MPa. The SPH crack, a band of removed particles 2.2 dx high and
 /// 1.1 dx longer at each end, is longer and blunter than the line crack and fails
-/// lower (2.7–2.9 MPa at these spacings, rising slowly towards it): the finest must lie
+/// lower (2.76, 2.91, 2.87 MPa at these spacings; the local criterion 1.86, 1.55,
+/// 1.65 MPa): the finest must lie
 /// between 60% and 85% of 4.0 MPa, which ℓ read as 2L (a factor √2) would leave.
 #[test]
 fn centre_cracked_plate_strength_converges_with_spacing() {
-    let s: Vec<f64> = ["0.001", "0.0008", "0.000666667"]
-        .iter()
-        .map(|dx| failure_stress(&[&format!("scene.spacing={dx}")]))
-        .collect();
+    let s: Vec<f64> =
+        ["0.001", "0.0008", "0.000666667"].iter().map(|dx| failure_stress(&[&format!("scene.spacing={dx}")])).collect();
     let change = (s[2] - s[1]).abs() / s[2];
     assert!(change < 0.10, "failure stress {s:?} Pa: {:.1}% between the two finest", 100.0 * change);
     let continuum = 4.0e6;
@@ -59,7 +58,8 @@ fn nonlocal_strength_is_deterministic_and_listed() {
     assert_eq!(a.solver.step, b.solver.step);
     assert!(pa.x == pb.x && pa.y == pb.y && pa.state == pb.state && pa.txx == pb.txx, "1 and 2 threads differ");
     assert_eq!(figure(&a, "peak_stress").to_bits(), figure(&b, "peak_stress").to_bits());
-    let listed = |r: &iksph::run::RunResult| r.solver.effects.names(&r.solver.model).contains(&"nonlocal_strength".into());
+    let listed =
+        |r: &iksph::run::RunResult| r.solver.effects.names(&r.solver.model).contains(&"nonlocal_strength".into());
     assert!(listed(&a));
     let local = run_study(PLATE, &["fracture.nonlocal_length=null", "scene.max_strain=0.00005"]);
     assert!(!listed(&local));

@@ -73,7 +73,13 @@ pub struct Field<'a> {
 /// σ̄_i over i itself and the neighbours of row i in `list` (index order, so the sum is
 /// the same on any number of threads) that take part and are not `hidden` (a flag per
 /// stored pair, empty for none). `None` when i itself does not take part.
-pub fn averaged_stress(i: usize, list: &NeighbourList, hidden: &[bool], field: &Field, radius: f64) -> Option<[f64; 4]> {
+pub fn averaged_stress(
+    i: usize,
+    list: &NeighbourList,
+    hidden: &[bool],
+    field: &Field,
+    radius: f64,
+) -> Option<[f64; 4]> {
     if !field.takes_part[i] {
         return None;
     }
@@ -124,7 +130,8 @@ mod tests {
                 let (x, y) = (cx + u, cy + v);
                 let hidden = cy * y < 0.0 && cx + u * cy / (cy - y) < 0.0;
                 let w = weight(u * u + v * v, 1.0);
-                if w > 0.0 && !hidden {
+                // A sample on the tip itself (r = 0) is a point of measure zero.
+                if w > 0.0 && !hidden && x * x + y * y > 1e-12 {
                     let s = tip_field(x, y, 0.2);
                     for c in 0..4 {
                         sum[c] += w * s[c];

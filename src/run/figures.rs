@@ -61,8 +61,10 @@ pub fn compute(study: &Study, solver: &Solver, history: &History, body: &Body) -
             // Peak and final stress in the loading sense (a tensile peak is positive).
             let sign = specimen::load_sign(sp);
             if let (Some(e), Some(s)) = (history.column("axial_strain"), history.column("axial_stress")) {
-                let (k, peak) =
-                    s.iter().enumerate().fold((0, f64::MIN), |a, (k, &v)| if sign * v > a.1 { (k, sign * v) } else { a });
+                let (k, peak) = s
+                    .iter()
+                    .enumerate()
+                    .fold((0, f64::MIN), |a, (k, &v)| if sign * v > a.1 { (k, sign * v) } else { a });
                 f.insert("peak_stress".into(), json!(peak));
                 f.insert("strain_at_peak".into(), json!(e.get(k).map(|e| sign * e)));
                 f.insert("final_stress".into(), json!(s.last().map(|s| sign * s)));

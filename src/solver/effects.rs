@@ -88,7 +88,9 @@ pub enum ParticleUpdate {
     Material(Constitutive),
     /// The fracture check judged on the stress averaged over the critical distance ℓ
     /// (m) instead of the particle's own (physics::nonlocal_strength, solver::nonlocal).
-    NonlocalStrength { length: f64 },
+    NonlocalStrength {
+        length: f64,
+    },
     /// Velocities are damped (physics::damping).
     Damping(Damping),
 }

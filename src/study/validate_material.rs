@@ -7,7 +7,9 @@
 use std::collections::BTreeSet;
 
 use crate::study::checker::{B, Checker, model_name, num};
-use crate::study::schema::{Dist, Fissures, Fracture, Heterogeneity, HeterogeneousProperty, Material, MaterialModel, RandomDist};
+use crate::study::schema::{
+    Dist, Fissures, Fracture, Heterogeneity, HeterogeneousProperty, Material, MaterialModel, RandomDist,
+};
 
 pub(crate) fn check_material(c: &mut Checker, m: &Material) {
     c.range("material.density", m.density, B::Open(0.0), B::Closed(1e5), "ρ", "kg/m³");

@@ -1,19 +1,21 @@
-# The paper's simple slope (studies/paper/simple_slope.yaml: 16 m, 45 degrees, brittle
-# IKSPH rock, gravity increase) with two interior fissures (4 m long, dip 20-40 deg,
-# centred in the body below the face, none daylighting), judged on the stress averaged
-# over the critical distance l = 1 m (fracture.nonlocal_length; K_Ic = st*sqrt(pi*l)
-# = 0.44 MPa*sqrt(m), a rock-mass figure). README "Crack-tip strength" compares
+# A small brittle fissured slope (README "Crack-tip strength"): 10 m high, 45 degrees,
+# 3 m toe and crest flats, brittle IKSPH rock (phi = 35 deg, st/c = 3.2, nu = 0.2, as in
+# studies/paper/simple_slope.yaml, c = 145.8 kPa) with two steep fissures 2.5 m long
+# inside the body (dip 60-90 deg, centred 2 m or more below the face), gravity
+# increase from F = 1.5, judged on the stress averaged over the critical distance
+# l = 1 m (fracture.nonlocal_length; K_Ic = st*sqrt(pi*l) = 0.83 MPa*sqrt(m), a
+# rock-mass figure). The fissure faces are frictionless (README Known gaps).
 #   nice -n 10 cargo run --release -- run studies/validation/fissured_slope.yaml --threads 1
-#   ... --set scene.spacing=0.25                              (halved)
+#   ... --set scene.spacing=0.25                                         (halved)
 #   ... --set fracture.nonlocal_length=null [--set scene.spacing=0.25]   (local, the paper's)
 name: fissured-slope
 seed: 2
 scene:
   kind: slope
-  height: 16.0
+  height: 10.0
   angle: 45.0
-  crest: 4.0
-  toe: 4.0
+  crest: 3.0
+  toe: 3.0
   base: 0.0
   spacing: 0.5
   smoothing_ratio: 1.3
@@ -22,20 +24,20 @@ material:
   density: 2000.0
   youngs_modulus: 1.0e9
   poisson_ratio: 0.2
-  tensile_strength: 7.464e5
-  cohesion: 2.3325e5
+  tensile_strength: 4.665e5
+  cohesion: 1.458e5
   friction_angle: 35.0
 gravity: 9.81
 fracture: {coupling: pairwise, damaged: contact, nonlocal_length: 1.0}
 fissures:
   count: 2
-  length: 3.0
+  length: 2.5
   dip: {uniform: {min: 60.0, max: 90.0}}
-  region: [[19.0, 3.0], [23.0, 9.0]]
+  region: [[11.5, 1.5], [15.0, 5.5]]
 analysis:
   method: gravity_increase
-  start: 1.0
-  step: 1.0
+  start: 1.5
+  step: 0.5
   tolerance: 0.02
   max_factor: 20.0
   failure_displacement: 0.2
@@ -44,4 +46,4 @@ numerics:
   damping: adaptive
   equilibrium_tolerance: 1.0e-4
 run:
-  max_steps: 30000
+  max_steps: 15000
