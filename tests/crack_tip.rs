@@ -70,6 +70,6 @@ fn nonlocal_strength_is_deterministic_and_listed() {
 fn a_nonlocal_length_below_two_spacings_is_refused() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let sets = vec!["fracture.nonlocal_length=0.0015".to_string()];
-    let e = iksph::study::load_study(&root.join(PLATE), &sets).err().expect("refused").to_string();
+    let e = iksph::study::load_study(&root.join(PLATE), &sets).expect_err("refused").to_string();
     assert!(e.contains("fracture.nonlocal_length = 0.0015 is out of range: allowed 0.002 ≤ ℓ"), "{e}");
 }
