@@ -5,6 +5,7 @@ pub mod expand;
 pub mod merge;
 pub mod reproduce;
 pub mod run;
+pub mod slurm;
 pub mod status;
 pub mod summarize;
 
@@ -58,6 +59,14 @@ pub enum Command {
     Summarize(summarize::SummarizeArgs),
     /// Measure speed: pair interactions per second, time per particle-step.
     Bench(bench::BenchArgs),
+    /// Write (and with --submit, submit) a sweep as a SLURM job array: N tasks that
+    /// each run `iksph run --shard I/N` into one folder, and a merge job that starts
+    /// when every task ended ok (afterok).
+    ///
+    /// Scripts: DIR/slurm/array.sbatch and DIR/slurm/merge.sbatch; task logs in
+    /// DIR/slurm/logs/. To resume after a task hit its time limit or was cancelled,
+    /// run the same command again: each task skips the runs already in DIR.
+    Slurm(slurm::SlurmArgs),
 }
 
 pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -69,6 +78,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Reproduce(args) => reproduce::reproduce(args),
         Command::Summarize(args) => summarize::summarize(args),
         Command::Bench(args) => bench::bench(args),
+        Command::Slurm(args) => slurm::slurm(args),
     }
 }
 
