@@ -8,7 +8,8 @@
 #   2. `iksph slurm --tasks 3 --submit`: a 3-task array and its afterok merge job;
 #      waits for both and checks that the merged folder equals the reference apart
 #      from wall_seconds (tests/slurm/main.rs, cluster_folder_equals_local_folder);
-#   3. resume: submits again into a new folder, cancels task 0 after its first run,
+#   3. resume: submits again into a new folder, cancels task 1 after its first run
+#      (as a time limit would),
 #      checks that SLURM cancels the merge job, resubmits the same command and
 #      checks that only the missing runs ran, the finished parts were not rewritten,
 #      and the merged folder equals the reference.
@@ -34,7 +35,8 @@ pass() {
     say "ok: $*"
 }
 
-# Processes of our jobs: their working folder is inside $T (jobs are submitted from there).
+# Processes of our jobs and daemons: their working folder is inside $T (daemons start
+# there, jobs are submitted from there).
 job_pids() {
     local p
     for p in /proc/[0-9]*; do
@@ -90,7 +92,10 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# ---- SLURM and munge, from Debian's packages when missing
+# ---- SLURM and munge, from Debian's packages when missing. (No SLURM client runs
+# before SLURM_CONF names our slurm.conf: without one it would look its controller
+# up in DNS.)
+version() { dpkg-query -W -f '${Version}' "$1" 2>/dev/null || echo '(not from a package)'; }
 missing=()
 command -v slurmctld >/dev/null && command -v slurmd >/dev/null && command -v sbatch >/dev/null ||
     missing+=(slurm-wlm)
@@ -109,16 +114,21 @@ if ((${#missing[@]})); then
         -o DPkg::Lock::Timeout=300 "${missing[@]}" >/tmp/iksph-slurm-apt.log 2>&1 ||
         { tail -n 30 /tmp/iksph-slurm-apt.log >&2; fail "apt-get install ${missing[*]}"; }
     [[ -n $POLICY_RC ]] && rm -f /usr/sbin/policy-rc.d && POLICY_RC=""
-    say "installed: $(sbatch --version), munge $(munged --version 2>&1 | awk '{print $1}' | head -1)"
+    say "installed slurm-wlm $(version slurm-wlm), munge $(version munge)"
 else
-    say "already installed: $(sbatch --version)"
+    say "already installed: slurm-wlm $(version slurm-wlm), munge $(version munge)"
 fi
 
 # ---- iksph and the comparison test, built before any daemon starts
 say "building iksph and the comparison test (cargo, release)"
-(cd "$ROOT" && cargo build --release --quiet --bin iksph && cargo test --release --quiet --test slurm --no-run 2>/dev/null)
+cd "$ROOT"
+cargo build --release --quiet --bin iksph
 BIN=${CARGO_TARGET_DIR:-$ROOT/target}/release/iksph
 [[ -x $BIN ]] || fail "$BIN was not built"
+# The test binary itself, so that comparing needs no further cargo call.
+COMPARE=$(cargo test --release --quiet --test slurm --no-run --message-format=json |
+    grep '"name":"slurm"' | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
+[[ -x $COMPARE ]] || fail "the comparison test (tests/slurm/main.rs) was not built"
 
 # ---- private munged, slurmctld, slurmd on 127.0.0.1
 T=$(mktemp -d /tmp/iksph-slurm.XXXXXX)
@@ -128,10 +138,10 @@ chmod 700 "$T/munge-key"
 head -c 1024 /dev/urandom >"$T/munge-key/munge.key"
 chmod 400 "$T/munge-key/munge.key"
 
-start() { # name command...: runs a daemon in the foreground of a background job
+start() { # name command...: a daemon in the foreground of a background job, in $T
     local name=$1
     shift
-    "$@" >"$T/log/$name.out" 2>&1 &
+    (cd "$T" && exec "$@") >"$T/log/$name.out" 2>&1 &
     DAEMON_PIDS+=($!)
     DAEMON_NAMES+=("$name")
 }
@@ -216,16 +226,16 @@ wait_done() { # job ids, comma-separated
 }
 states() { squeue --states=all -h -j "$1" -o '%i %T %r' | sort; }
 expect_states() { # job, wanted "id STATE" lines
-    local got
+    local got want
     got=$(squeue --states=all -h -j "$1" -o '%i %T' | sort)
-    [[ $got == "$2" ]] || fail "job $1: states
+    want=$(sort <<<"$2")
+    [[ $got == "$want" ]] || fail "job $1: states
 $got
 wanted
-$2"
+$want"
 }
 compare() { # folder: equal to $T/local apart from wall_seconds (tests/slurm/main.rs)
-    if IKSPH_SLURM_LOCAL=$T/local IKSPH_SLURM_CLUSTER=$1 cargo test --release --quiet \
-        --manifest-path "$ROOT/Cargo.toml" --test slurm -- --ignored --exact \
+    if IKSPH_SLURM_LOCAL=$T/local IKSPH_SLURM_CLUSTER=$1 "$COMPARE" --ignored --exact \
         cluster_folder_equals_local_folder --nocapture >"$T/compare.txt" 2>&1; then
         pass "$(grep 'runs equal' "$T/compare.txt")"
     else
@@ -261,20 +271,21 @@ compare "$T/cluster"
 
 # ---- 3. a task cancelled part way (as at a time limit), then the same command again
 R=$T/resume
-say "resume: submit into \$T/resume, cancel task 0 once its first run is written"
+# Task 1 has the slowest runs of this study (1 and 4): scancel lands during run 4.
+say "resume: submit into \$T/resume, cancel task 1 once its first run is written"
 submit "$R" >/dev/null
-until_true "$WAIT" "task 0's first run" test -e "$R/runs/0.parquet"
-scancel "${A}_0"
+until_true "$WAIT" "task 1's first run" test -e "$R/runs/1.parquet"
+scancel "${A}_1"
 wait_done "$A,$M"
-say "after scancel ${A}_0:"
+say "after scancel ${A}_1:"
 states "$A,$M" | sed 's/^/    /'
-expect_states "$A,$M" "$(printf '%s\n' "${A}_0 CANCELLED" "${A}_1 COMPLETED" "${A}_2 COMPLETED" "$M CANCELLED")"
+expect_states "$A,$M" "$(printf '%s\n' "${A}_0 COMPLETED" "${A}_1 CANCELLED" "${A}_2 COMPLETED" "$M CANCELLED")"
 [[ $(squeue --states=all -h -j "$M" -o %r) == DependencyNeverSatisfied ]] || fail "merge job $M: $(states "$M")"
-pass "task 0 cancelled; SLURM cancelled merge job $M (DependencyNeverSatisfied)"
+pass "task 1 cancelled; SLURM cancelled merge job $M (DependencyNeverSatisfied)"
 "$BIN" status "$R" | sed 's/^/    /'
 DONE=$(parts "$R")
 MISSING=$((N - DONE))
-((MISSING >= 1)) || fail "task 0 finished all its runs before scancel reached it: nothing to resume"
+((MISSING >= 1)) || fail "task 1 finished all its runs before scancel reached it: nothing to resume"
 identity "$R" >"$T/before.txt"
 say "resubmit the same command: $DONE runs done, $MISSING missing"
 submit "$R"
