@@ -4,10 +4,11 @@
 //! An effect the study does not ask for is not in any list and costs nothing.
 //!
 //! Each variant delegates to its physics file (what it prepares per particle, what it
-//! adds per pair); the `match` sits inside the hot loops but the lists are fixed for
-//! the run, so it is monomorphic and predictable (no `dyn`).
+//! adds per pair). The hot loops run the lists compiled into fields (`compiled`), the
+//! same terms in the same order, with no `dyn` and no per-pair walk over a list.
 
 use super::Model;
+use super::compiled::{PairSet, RateSet};
 use super::constitutive::Constitutive;
 use crate::physics::artificial_stress::ArtificialStress;
 use crate::physics::damping::{self, Damping};
@@ -100,6 +101,10 @@ pub struct Effects {
     pub pairs: Vec<PairTerm>,
     pub body: Vec<BodyForce>,
     pub updates: Vec<ParticleUpdate>,
+    /// `rates`, `damaged_rates` and `pairs` compiled for the hot loops (`compiled`).
+    pub rate_set: RateSet,
+    pub damaged_rate_set: RateSet,
+    pub pair_set: PairSet,
 }
 
 impl Effects {
@@ -114,9 +119,10 @@ impl Effects {
             &[RateTerm::Continuity, RateTerm::VelocityGradient]
         };
         let per_particle = [Some(RateTerm::Jaumann), energy.then_some(RateTerm::Energy)];
-        let rates = kinematics.iter().copied().chain(per_particle.into_iter().flatten()).chain(xsph).collect();
+        let rates: Vec<RateTerm> =
+            kinematics.iter().copied().chain(per_particle.into_iter().flatten()).chain(xsph).collect();
         let keeps_contact = model.fracture.is_some_and(|f| f.keeps_contact());
-        let damaged_rates = if keeps_contact {
+        let damaged_rates: Vec<RateTerm> = if keeps_contact {
             [Some(RateTerm::Continuity), Some(RateTerm::Jaumann), energy.then_some(RateTerm::Energy)]
                 .into_iter()
                 .flatten()
@@ -145,11 +151,15 @@ impl Effects {
             model.constitutive.name().map(|_| ParticleUpdate::Material(model.constitutive)),
             (model.damping != Damping::None).then_some(ParticleUpdate::Damping(model.damping)),
         ];
+        let pairs: Vec<PairTerm> = pairs.into_iter().flatten().collect();
         Effects {
+            rate_set: RateSet::from_list(&rates),
+            damaged_rate_set: RateSet::from_list(&damaged_rates),
+            pair_set: PairSet::from_list(&pairs),
             rates,
             damaged_rates,
             prepared: prepared.into_iter().flatten().collect(),
-            pairs: pairs.into_iter().flatten().collect(),
+            pairs,
             body: body.into_iter().flatten().collect(),
             updates: updates.into_iter().flatten().collect(),
         }

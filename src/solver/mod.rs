@@ -2,6 +2,7 @@
 //! checks, and relaxation to equilibrium.
 
 pub mod checks;
+pub mod compiled;
 pub mod constitutive;
 pub mod cuts;
 pub mod effects;

@@ -79,7 +79,7 @@ impl Pass<'_> {
     /// terms, or (`damaged`) over all pairs with the damaged-contact ones.
     pub fn gather_rates(&self, vol: &[f64], i: usize, damaged: bool) -> (RateSums, Rate) {
         let p = &self.model.particles;
-        let terms = if damaged { &self.effects.damaged_rates } else { &self.effects.rates };
+        let terms = if damaged { &self.effects.damaged_rate_set } else { &self.effects.rate_set };
         let (kernel, need_w) = (self.model.kernel, self.effects.rates_need_w());
         let inv_rho_i = 1.0 / p.rho[i];
         let mut s = RateSums::default();
@@ -91,11 +91,11 @@ impl Pass<'_> {
                 let (w, f) = if need_w { kernel.w_and_grad_factor(r) } else { (0.0, kernel.grad_factor(r)) };
                 let (vx, vy) = walls::relative_velocity(p, &self.model.slip_velocity, i, j);
                 let q = RatePair { i, j, dx, dy, w, gx: f * dx, gy: f * dy, vx, vy, inv_rho_i };
-                terms.iter().for_each(|t| t.add(p, vol, &q, &mut s));
+                terms.add(p, vol, &q, &mut s);
             },
         );
         let mut rate = Rate::default();
-        terms.iter().for_each(|t| t.finish(p, i, &mut s, &mut rate));
+        terms.finish(p, i, &mut s, &mut rate);
         rate.density = s.drho;
         (s, rate)
     }
@@ -224,9 +224,9 @@ impl Pass<'_> {
         let (w, f) = c.kernel.w_and_grad_factor(r2.sqrt());
         let q = ForcePair { i, j, k, mode, dx, dy, r2, w, gx: f * dx, gy: f * dy };
         let mut t = [0.0; 3];
-        self.effects.pairs.iter().for_each(|term| term.tensor(c, &q, &mut t));
+        self.effects.pair_set.tensor(c, &q, &mut t);
         let mut a = momentum::pair_acceleration(p.mass[j], t, q.gx, q.gy);
-        self.effects.pairs.iter().for_each(|term| term.force(c, &q, &mut a));
+        self.effects.pair_set.force(c, &q, &mut a);
         walls::transmitted(p, j, a)
     }
 }
