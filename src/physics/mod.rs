@@ -18,6 +18,7 @@ pub mod fracture;
 pub mod hourglass;
 pub mod kernel_correction;
 pub mod momentum;
+pub mod nonlocal_strength;
 pub mod plasticity;
 pub mod stress_rate;
 pub mod viscosity;

@@ -87,6 +87,11 @@ pub enum ParticleUpdate {
     Energy,
     /// Plastic return or fracture check.
     Material(Constitutive),
+    /// The fracture check judged on the stress averaged over the critical distance ℓ
+    /// (m) instead of the particle's own (physics::nonlocal_strength, solver::nonlocal).
+    NonlocalStrength {
+        length: f64,
+    },
     /// Velocities are damped (physics::damping).
     Damping(Damping),
 }
@@ -149,6 +154,10 @@ impl Effects {
             Some(ParticleUpdate::Eos(model.eos)),
             energy.then_some(ParticleUpdate::Energy),
             model.constitutive.name().map(|_| ParticleUpdate::Material(model.constitutive)),
+            model
+                .nonlocal_length
+                .filter(|_| model.constitutive == Constitutive::Brittle)
+                .map(|length| ParticleUpdate::NonlocalStrength { length }),
             (model.damping != Damping::None).then_some(ParticleUpdate::Damping(model.damping)),
         ];
         let pairs: Vec<PairTerm> = pairs.into_iter().flatten().collect();
@@ -163,6 +172,14 @@ impl Effects {
             body: body.into_iter().flatten().collect(),
             updates: updates.into_iter().flatten().collect(),
         }
+    }
+
+    /// The critical distance ℓ when the fracture check uses the nonlocal strength.
+    pub fn nonlocal_length(&self) -> Option<f64> {
+        self.updates.iter().find_map(|u| match u {
+            ParticleUpdate::NonlocalStrength { length } => Some(*length),
+            _ => None,
+        })
     }
 
     /// Whether the internal energy is integrated.
@@ -196,6 +213,7 @@ impl Effects {
                 ParticleUpdate::Eos(EquationOfState::MieGruneisen { .. }) => Some("eos_mie_gruneisen"),
                 ParticleUpdate::Energy => None, // named with its rate
                 ParticleUpdate::Material(c) => c.name(),
+                ParticleUpdate::NonlocalStrength { .. } => Some("nonlocal_strength"),
                 ParticleUpdate::Damping(d) => damping::effect_name(*d),
             });
         }
