@@ -11,6 +11,15 @@ this script's Bishop factor on the same section is 2.855:
         --phi 35 --target 2.855        # prints the cohesion that gives FS = 2.855
     python3 bench/bishop.py ... --cohesion C   # prints FS and the critical circle
 
+The gravity-increase factor of a slope is the F for which Bishop gives FS = 1 with the
+cohesion c/F (the same as gravity F·g): `--target 1.0` prints that cohesion c*, and
+F_g = c/c*. `--fine` (400 slices, a fine search of toe circles) is needed on flat
+slopes, where the coarse grid misses the critical toe circle, e.g. the flat c-phi slope
+of `studies/validation/slope_cphi.yaml` (F_g = 9810/c* = 3.40):
+
+    python3 bench/bishop.py --height 10 --angle 26.565 --crest 10 --toe 5 --base 0 \
+        --gamma 19620 --phi 20 --target 1.0 --fine
+
 Geometry: ground y = 0 for x < 0 (toe flat of length `toe`), the face rising at
 `angle` from the toe (0, 0) to the crest edge, then flat to the right for `crest`;
 a firm base at y = -base. Circles are searched on a grid of centres and radii; each
@@ -34,7 +43,7 @@ def bishop(xc, yc, r, a, c, phi):
     h, angle, toe, crest, base, gamma = a.height, a.angle, a.toe, a.crest, a.base, a.gamma
     run = h / math.tan(math.radians(angle))
     x0, x1 = -toe, run + crest
-    n = 100
+    n = 400 if getattr(a, "fine", False) else 100
     # The ground must leave the circle on its lower half at both ends, else the "slip
     # surface" would end in a vertical cut at x = xc ± r.
     if surface(xc - r, h, angle, toe, crest) > yc or surface(xc + r, h, angle, toe, crest) > yc:
@@ -95,6 +104,21 @@ def critical(a, c, phi):
                 fs = bishop(xc, yc, r, a, c, phi)
                 if fs is not None and fs < best[0]:
                     best = (fs, (xc, yc, r))
+    if getattr(a, "fine", False):
+        # Toe circles (through (0, 0), +-0.4 m) on a finer grid of centres around the
+        # best one: on flat slopes the coarse grid above misses the critical toe circle.
+        # A second pass refines around the first pass's best.
+        for wx, wy, dr_max in ((0.5 * h, 1.5 * h, 0.4), (0.05 * h, 0.15 * h, 0.1)):
+            bx, by = (best[1][0], best[1][1]) if best[1] else (0.0, h)
+            for i in range(41):
+                xc = bx - wx + 2.0 * wx * i / 40
+                for j in range(41):
+                    yc = max(0.5 * h, by - wy + 2.0 * wy * j / 40)
+                    for k in range(5):
+                        r = math.hypot(xc, yc) + dr_max * (k - 2) / 2
+                        fs = bishop(xc, yc, r, a, c, phi)
+                        if fs is not None and fs < best[0]:
+                            best = (fs, (xc, yc, r))
     return best
 
 
@@ -109,6 +133,7 @@ def main():
     p.add_argument("--phi", type=float, default=35.0)
     p.add_argument("--cohesion", type=float)
     p.add_argument("--target", type=float, help="find the cohesion giving this FS")
+    p.add_argument("--fine", action="store_true", help="400 slices and a fine search of toe circles (flat slopes)")
     a = p.parse_args()
     if a.target is not None:
         lo, hi = 1.0, 1.0e8

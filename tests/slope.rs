@@ -1,34 +1,104 @@
 //! Slope stability by gravity increase and strength reduction on the elastic–perfectly
 //! plastic Mohr–Coulomb material (validation-references.md, "Slope stability").
 //!
-//! Coarse (dx = 1 m, 10 particles per height) so that each test runs in well under a
-//! minute in release. KNOWN GAP (README): at this spacing the vertical cut's N is
-//! about 4.4 against 3.78 (limit analysis), so the band asserted is the honest one
-//! reached, [3.6, 4.7]: it still catches a factor 2 or a failure criterion that
-//! ignores a slumped crest (N ≈ 7 at this spacing before the fix).
+//! Coarse (dx = 1 m, 10 particles per height) so that each test runs in seconds in
+//! release. At this spacing the figures are a few per cent above the converged ones
+//! (README "Verified figures": the vertical cut converges to N ≈ BAND_NOTE), so the
+//! bands asserted are the ones reached at dx = 1 m, each narrow enough to catch a wrong
+//! factor of 2, a bisection that never ran, or a failure criterion that ignores a
+//! slumped crest.
 
 mod common;
 use common::{figure, run_study};
+use iksph::run::RunResult;
+use iksph::stability::Level;
+use std::sync::OnceLock;
 
 const CUT: &str = "studies/validation/vertical_cut.yaml";
+const CPHI: &str = "studies/validation/slope_cphi.yaml";
 const COARSE: &str = "scene.spacing=1.0";
 
+/// The coarse vertical cut, run once and shared by the tests that read it.
+fn coarse_cut() -> &'static RunResult {
+    static CUT_RUN: OnceLock<RunResult> = OnceLock::new();
+    CUT_RUN.get_or_init(|| run_study(CUT, &[COARSE]))
+}
+
+fn levels(r: &RunResult) -> &[Level] {
+    &r.stability.as_ref().expect("a stability analysis").levels
+}
+
+/// The search itself: the bracket is bisected down to the tolerance, SF is its lower
+/// end (the last stable level), and every level restarts from the last stable state.
+fn assert_bisection(r: &RunResult, start: f64, step: f64, tolerance: f64) {
+    let s = r.stability.as_ref().unwrap();
+    let (low, high) = (s.sf_low.unwrap(), s.sf_high.unwrap());
+    assert_eq!(s.sf, Some(low));
+    assert!(high > low && high - low <= tolerance + 1e-12, "bracket [{low}, {high}], tolerance {tolerance}");
+    let stable = |l: &&Level| l.stable;
+    let highest_stable = s.levels.iter().filter(stable).map(|l| l.factor).fold(f64::MIN, f64::max);
+    let lowest_failed = s.levels.iter().filter(|l| !l.stable).map(|l| l.factor).fold(f64::MAX, f64::min);
+    assert_eq!((low, high), (highest_stable, lowest_failed));
+    // The bisection ran: levels off the stepping grid start + k·step.
+    let off_grid = s.levels.iter().filter(|l| ((l.factor - start) / step).fract().abs() > 1e-9).count();
+    assert!(off_grid >= 2, "only {off_grid} bisection levels: {:?}", s.levels);
+    // Every level starts from the last stable state before it.
+    let mut last_stable = start;
+    for (k, l) in s.levels.iter().enumerate() {
+        assert_eq!(l.start_factor, last_stable, "level {k} at F = {} started from F = {}", l.factor, l.start_factor);
+        if l.stable {
+            last_stable = l.factor;
+        }
+    }
+    // Stable levels converge; they do not run into run.max_steps.
+    for l in s.levels.iter().filter(stable) {
+        assert_eq!(l.stop_reason.name(), "converged", "{l:?}");
+    }
+}
+
 #[test]
-fn vertical_cut_stability_number_in_the_band_reached_at_dx_1m() {
-    let r = run_study(CUT, &[COARSE]);
+fn vertical_cut_bisects_to_its_stability_number_at_dx_1m() {
+    let r = coarse_cut();
     assert_eq!(r.status(), "ok", "{}", r.outcome.message());
     let n = figure(&r, "stability_number");
     assert!((3.6..=4.7).contains(&n), "N = {n} (reference 3.78, 3.64-3.83)");
+    assert_bisection(r, 1.0, 0.5, 0.02);
+    // The scaled start begins near equilibrium: an elastic level's unbalanced force at
+    // its start is a small fraction of the old load step's (F_new − F_old)/F_new.
+    let first_step = &levels(r)[1];
+    assert!(first_step.start_unbalanced_force_ratio < 0.05, "{first_step:?}");
+}
+
+/// SF does not depend on how the bracket is approached: steps 0.5 and 0.25 agree within
+/// the analysis tolerance.
+#[test]
+fn vertical_cut_stability_number_does_not_depend_on_the_step() {
+    let a = coarse_cut();
+    let b = run_study(CUT, &[COARSE, "analysis.step=0.25"]);
+    let (fa, fb) = (a.stability.as_ref().unwrap().sf.unwrap(), b.stability.as_ref().unwrap().sf.unwrap());
+    assert!((fa - fb).abs() <= 0.02, "SF {fa} (step 0.5) vs {fb} (step 0.25)");
+}
+
+/// φ > 0: the flat c–φ slope (2:1, φ = 20°, c/γH = 0.05, no foundation) against
+/// Bishop's F_g = 3.39 (bench/bishop.py --fine).
+#[test]
+fn flat_c_phi_slope_gravity_factor_near_bishop() {
+    let r = run_study(CPHI, &[COARSE]);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let sf = r.stability.as_ref().unwrap().sf.unwrap();
+    // 4.0 at this spacing (3.48 / 3.23 at 20 / 40 particles per height).
+    assert!((3.2..=4.3).contains(&sf), "F_g = {sf} (Bishop 3.39)");
+    assert_bisection(&r, 1.0, 0.5, 0.02);
 }
 
 /// φ = 0: the gravity factor equals the strength-reduction factor (within 3%).
 #[test]
 fn gravity_increase_equals_strength_reduction_for_phi_0() {
-    let gi = run_study(CUT, &[COARSE]);
+    let gi = coarse_cut();
     let sr = run_study(CUT, &[COARSE, "analysis.method=strength_reduction"]);
     assert_eq!(gi.status(), "ok", "{}", gi.outcome.message());
     assert_eq!(sr.status(), "ok", "{}", sr.outcome.message());
-    let (a, b) = (figure(&gi, "stability_number"), figure(&sr, "stability_number"));
+    let (a, b) = (figure(gi, "stability_number"), figure(&sr, "stability_number"));
     assert!((a - b).abs() / a < 0.03, "gravity increase N = {a}, strength reduction N = {b}");
 }
 
@@ -50,4 +120,26 @@ fn cohesionless_slope_flatter_than_phi_is_no_failure() {
     assert_eq!(r.status(), "no_failure", "{}", r.outcome.message());
     assert!(figure(&r, "levels") <= 1.0, "levels: {}", figure(&r, "levels"));
     assert_eq!(r.stability.as_ref().and_then(|s| s.sf), Some(10.0));
+}
+
+/// The dx-scaled keys of the old criterion are refused with their replacement named;
+/// the new ones are range-checked.
+#[test]
+fn old_failure_keys_name_their_replacement() {
+    let run = |set: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_iksph"))
+            .args(["run", CUT, "--quiet", "--out"])
+            .arg(std::env::temp_dir().join(format!("iksph-slope-keys-{}", std::process::id())))
+            .args(["--set", set])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).to_string())
+    };
+    let (code, err) = run("analysis.failure_displacement=0.2");
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("analysis.collapse_displacement"), "{err}");
+    let (code, err) = run("analysis.creep_displacement=0");
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("analysis.creep_displacement") && err.contains("out of range"), "{err}");
 }

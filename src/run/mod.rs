@@ -107,7 +107,12 @@ pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
         (Some(a), _) => {
             let kind =
                 if a.method == AnalysisMethod::GravityIncrease { FactorKind::Gravity } else { FactorKind::Strength };
-            let r = stability::search(&mut solver, kind, a, study.run.max_steps);
+            // H for the collapse threshold: the slope's height, else the body's.
+            let height = match &study.scene {
+                Scene::Slope(s) => s.height.unwrap_or(body.height()),
+                _ => body.height(),
+            };
+            let r = stability::search(&mut solver, kind, a, study.run.max_steps, height);
             let outcome = match r.status {
                 "diverged" => RunOutcome::Diverged(crate::solver::checks::Divergence {
                     step: solver.step,

@@ -57,11 +57,17 @@ pub fn levels(
     let mut t = Table::new()
         .push("level", ColumnData::U64((0..l.len() as u64).collect()))?
         .push("factor", ColumnData::F64(l.iter().map(|x| x.factor).collect()))?
+        .push("start_factor", ColumnData::F64(l.iter().map(|x| x.start_factor).collect()))?
         .push("steps", ColumnData::U64(l.iter().map(|x| x.steps).collect()))?
+        .push("stop_reason", ColumnData::Str(l.iter().map(|x| x.stop_reason.name().to_string()).collect()))?
         .push("converged", ColumnData::Bool(l.iter().map(|x| x.converged).collect()))?
         .push("stable", ColumnData::Bool(l.iter().map(|x| x.stable).collect()))?
+        .push(
+            "start_unbalanced_force_ratio",
+            ColumnData::F64(l.iter().map(|x| x.start_unbalanced_force_ratio).collect()),
+        )?
         .push("unbalanced_force_ratio", ColumnData::F64(l.iter().map(|x| x.unbalanced_force_ratio).collect()))?
-        .push("crest_moved", ColumnData::F64(l.iter().map(|x| x.crest_moved).collect()))?;
+        .push("crest_inelastic", ColumnData::F64(l.iter().map(|x| x.crest_inelastic).collect()))?;
     for (k, m) in monitors.iter().enumerate() {
         t.add(format!("{}_dx", m.name), ColumnData::F64(l.iter().map(|x| x.monitor_dx[k]).collect()))?;
         t.add(format!("{}_dy", m.name), ColumnData::F64(l.iter().map(|x| x.monitor_dy[k]).collect()))?;

@@ -130,6 +130,17 @@ impl Solver {
         self.pair_visits += self.nl.pairs() as u64;
     }
 
+    /// After positions or stresses were changed from outside the step (the scaled start
+    /// of a gravity level, `stability::start`): neighbour lists, fissure cuts, forces and
+    /// the time step follow the new state.
+    pub fn state_changed(&mut self) {
+        if self.nl.update(&self.model.particles.x, &self.model.particles.y) && !self.model.fissures.is_empty() {
+            self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
+        }
+        self.evaluate_forces();
+        self.dt = self.stable_dt();
+    }
+
     /// Marks the current state as the start of a relaxation (adaptive damping measures
     /// the lowest frequency from the displacement since here).
     pub fn begin_relaxation(&mut self) {

@@ -1,25 +1,42 @@
 //! When has a level failed? (Sec. 2.6, Fig. 3: "the displacement of the monitoring point
 //! at the crest increases rapidly".)
 //!
-//! The crest monitor's displacement since the start of the level, |u(t) − u(0)|, is
-//! sampled during the relaxation (`trace`, 200 samples over `run.max_steps`). With
-//! d = dx·`analysis.failure_displacement` and the increments Δ₄ (last quarter of the
-//! samples) and Δ₃ (the quarter before), a level has **failed** when
+//! **What is measured.** The crest monitor's *non-elastic* displacement
+//! δ(t) = |u(t) − u_el(F)|, where u_el(F) = u_geo·F/F_geo is the crest displacement of
+//! the elastic geostatic state (relaxed at F_geo = `analysis.start` before plasticity or
+//! fracture act) scaled to the level's gravity factor: the exact elastic answer under
+//! gravity F·g, and a *fixed* reference that does not depend on how the level was
+//! reached. (Under strength reduction gravity stays at 1, so u_el = u_geo.) δ is sampled
+//! during the relaxation (`trace`, about 200 samples over `run.max_steps`).
 //!
-//! 1. the crest moved more than d during the level, *whether or not the relaxation
-//!    converged*: SPH follows large deformation, so a slope that collapses slumps into
-//!    a flatter heap which is in equilibrium again (seen at the vertical cut: levels
-//!    that "converged" with the crest 1–3 m lower, counted stable, gave N = 7 at
-//!    dx = 1 m); or
+//! **Verdict.** With d = `analysis.collapse_displacement`·H and c =
+//! `analysis.creep_displacement`·H (H the slope height), and the increments Δ₄ (last
+//! quarter of the samples) and Δ₃ (the quarter before), a level has **failed** when
+//!
+//! 1. δ exceeded d during the level, *whether or not the relaxation converged* (SPH
+//!    follows large deformation: a collapsing slope slumps into a flatter heap that is
+//!    in equilibrium again; the relaxation stops as soon as δ > d, `runaway`); or
 //! 2. the relaxation did not converge within `run.max_steps` and the crest is still
-//!    moving without slowing down: Δ₄ > dx·`analysis.failure_creep` and
-//!    Δ₄ ≥ 0.9·Δ₃ (Griffiths & Lane 1999: non-convergence with growing displacement).
+//!    moving without slowing down: Δ₄ > c and Δ₄ ≥ 0.9·Δ₃ (Griffiths & Lane 1999:
+//!    non-convergence with growing displacement);
 //!
-//! Otherwise it is **stable**: it converged (unbalanced-force ratio below
-//! `numerics.equilibrium_tolerance` and small kinetic energy) with the crest moving less
-//! than d, or it did not converge but the crest creep is decaying or negligible (flagged
-//! `converged = false` in the level's history row). A level whose relaxation diverges
-//! counts as failed (`stability::search`).
+//! and it diverged (`stability::search`). Otherwise it is **stable**.
+//!
+//! **Why this rule** (issue 14 §1). The old rule, "the crest moved more than 0.2·dx
+//! during the level", failed on two counts. (a) Its threshold shrinks with dx while the
+//! contained elastic–plastic movement of a slope before collapse does not (it is a
+//! property of the continuum, a fraction of H), so refining turned contained
+//! deformation into "failure": on the flat c–φ slope F_g fell by 20% from 20 to 40
+//! particles per height, from one side of the limit-analysis answer to the other. The
+//! threshold here is a fraction of H: the same physical movement at every spacing.
+//! Collapse and contained deformation are far apart (issue 14: crest 0.5–0.7 m for
+//! collapses, at most 8.5 cm for stable levels of a 10 m slope), and 0.02·H sits
+//! between them. (b) It was measured from the level's start, so it depended on the
+//! path: a bisection's small steps from the last stable state each moved less than the
+//! first big step, and SF depended on `analysis.step`. δ is measured from a state that
+//! only depends on F, so a level's verdict does not depend on the level before it
+//! (up to the path dependence of plastic flow itself), and the elastic part of the
+//! movement, which grows with F but never fails anything, is not counted at all.
 
 /// The verdict on one level.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,11 +45,35 @@ pub enum Verdict {
     Failed,
 }
 
+/// Why a level's relaxation stopped (the history's `stop_reason`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// Equilibrium reached (`numerics.equilibrium_tolerance`).
+    Converged,
+    /// `run.max_steps` reached without equilibrium.
+    MaxSteps,
+    /// The crest's non-elastic displacement passed the collapse threshold.
+    Runaway,
+    /// The time step collapsed or a particle's state became invalid.
+    Diverged,
+}
+
+impl StopReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Converged => "converged",
+            StopReason::MaxSteps => "max_steps",
+            StopReason::Runaway => "runaway",
+            StopReason::Diverged => "diverged",
+        }
+    }
+}
+
 /// Δ₄ ≥ this·Δ₃ counts as "not slowing down" (a little slack for sampling noise).
 pub const NOT_SLOWING: f64 = 0.9;
 
-/// `trace` holds the crest displacement since the level's start, sampled during the
-/// relaxation; `threshold` = d and `creep` = dx·`failure_creep`, both in metres.
+/// `trace` holds the crest's non-elastic displacement δ sampled during the relaxation;
+/// `threshold` = d and `creep` = c, both in metres.
 pub fn judge(converged: bool, trace: &[f64], threshold: f64, creep: f64) -> Verdict {
     let n = trace.len();
     if trace.iter().any(|&u| u > threshold) {
@@ -47,6 +88,11 @@ pub fn judge(converged: bool, trace: &[f64], threshold: f64, creep: f64) -> Verd
     let k = n / 4;
     let (last, previous) = (trace[n - 1] - trace[n - 1 - k], trace[n - 1 - k] - trace[n - 1 - 2 * k]);
     if last > creep && last >= NOT_SLOWING * previous { Verdict::Failed } else { Verdict::Stable }
+}
+
+/// δ = |u − u_el| for the crest displacement `u` and its elastic reference `u_el`.
+pub fn inelastic(u: [f64; 2], u_el: [f64; 2]) -> f64 {
+    ((u[0] - u_el[0]).powi(2) + (u[1] - u_el[1]).powi(2)).sqrt()
 }
 
 #[cfg(test)]
@@ -67,5 +113,13 @@ mod tests {
         // Not converged, steady but negligible creep: stable.
         let slow: Vec<f64> = (0..100).map(|k| k as f64 * 1e-5).collect();
         assert_eq!(judge(false, &slow, 2.0, 0.05), Verdict::Stable);
+    }
+
+    #[test]
+    fn inelastic_displacement_is_measured_from_the_elastic_reference() {
+        // The elastic settlement itself is not movement toward failure...
+        assert_eq!(inelastic([0.0, -0.04], [0.0, -0.04]), 0.0);
+        // ...what comes on top of it is (3-4-5 triangle).
+        assert!((inelastic([0.03, -0.08], [0.0, -0.04]) - 0.05).abs() < 1e-15);
     }
 }

@@ -4,5 +4,6 @@
 
 pub mod failure;
 pub mod search;
+pub mod start;
 
 pub use search::{FactorKind, Level, StabilityResult, search};

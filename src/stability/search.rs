@@ -3,7 +3,8 @@
 //! 1. Geostatic: relax elastically at F = start (its cost is reported apart), then relax
 //!    again at F = start with plasticity/fracture on: the first level judged.
 //! 2. Raise F by `step` until a level fails (or `max_factor` is reached: `no_failure`),
-//!    each level starting from the last stable state.
+//!    each level starting from the last stable state, scaled to the new factor
+//!    (`analysis.level_start: scaled`, `stability::start`) or as it is (`previous`).
 //!    A level whose relaxation diverges (the violent collapse of a failing slope can
 //!    collapse the time step) counts as failed; only a diverging geostatic or first
 //!    level makes the run `diverged`.
@@ -14,12 +15,13 @@
 //! no tensile strength, whose stress states scale with g) is reported `no_failure`
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
-use super::failure::{self, Verdict};
+use super::failure::{self, StopReason, Verdict};
+use super::start;
 use crate::solver::Solver;
 use crate::solver::constitutive::Constitutive;
 use crate::solver::relax;
 use crate::sph::{Kind, State};
-use crate::study::schema::Analysis;
+use crate::study::schema::{Analysis, LevelStart};
 use std::time::Instant;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,13 +36,20 @@ pub enum FactorKind {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Level {
     pub factor: f64,
+    /// Factor of the state the level started from (the last stable level; for the first
+    /// level, the elastic geostatic state at the same factor).
+    pub start_factor: f64,
     pub steps: u64,
     pub converged: bool,
     pub stable: bool,
-    /// Unbalanced-force ratio at the end of the relaxation.
+    /// Why the relaxation stopped.
+    pub stop_reason: StopReason,
+    /// Unbalanced-force ratio at the level's start (after the scaled start, if any) and
+    /// at its end.
+    pub start_unbalanced_force_ratio: f64,
     pub unbalanced_force_ratio: f64,
-    /// Largest crest displacement during the level, from its start (m).
-    pub crest_moved: f64,
+    /// Largest non-elastic crest displacement δ during the level (m, `failure`).
+    pub crest_inelastic: f64,
     pub monitor_dx: Vec<f64>,
     pub monitor_dy: Vec<f64>,
     pub kinetic_energy: f64,
@@ -79,6 +88,13 @@ pub fn crack_counts(solver: &Solver) -> (u64, u64) {
     (t, s)
 }
 
+fn factor_of(solver: &Solver, kind: FactorKind) -> f64 {
+    match kind {
+        FactorKind::Gravity => solver.model.gravity_factor,
+        FactorKind::Strength => solver.model.strength_factor,
+    }
+}
+
 fn set_factor(solver: &mut Solver, kind: FactorKind, f: f64) {
     match kind {
         FactorKind::Gravity => solver.model.gravity_factor = f,
@@ -100,60 +116,85 @@ fn gravity_cannot_fail(solver: &Solver) -> bool {
     }
 }
 
-/// Relaxes at factor f from the solver's current state and judges the level.
-fn level(
-    solver: &mut Solver,
+/// What every level is judged against.
+struct Criterion {
     kind: FactorKind,
-    f: f64,
-    analysis: &Analysis,
+    /// Crest displacement of the elastic geostatic state and its gravity factor; `None`
+    /// during the geostatic relaxation itself (nothing is judged then).
+    elastic: Option<([f64; 2], f64)>,
+    /// d and c of `failure`, in metres.
+    threshold: f64,
+    creep: f64,
+    scaled_start: bool,
     max_steps: u64,
-) -> (Level, Verdict, Option<String>) {
+}
+
+impl Criterion {
+    /// u_el at the solver's current gravity factor.
+    fn reference(&self, solver: &Solver) -> Option<[f64; 2]> {
+        let (u, f0) = self.elastic?;
+        let r = solver.model.gravity_factor / f0;
+        Some([u[0] * r, u[1] * r])
+    }
+}
+
+/// Starts from the solver's current state (scaled to f where that applies), relaxes at
+/// factor f and judges the level.
+fn level(solver: &mut Solver, f: f64, c: &Criterion) -> (Level, Verdict, Option<String>) {
     let started = Instant::now();
-    set_factor(solver, kind, f);
+    let start_factor = factor_of(solver, c.kind);
+    if c.scaled_start && c.kind == FactorKind::Gravity && c.elastic.is_some() && start_factor > 0.0 {
+        start::scale_state(solver, f / start_factor);
+    }
+    set_factor(solver, c.kind, f);
+    // Forces under the new factor (the first half kick must not use the old gravity).
+    solver.state_changed();
+    let start_ratio = solver.unbalanced_force_ratio();
     let step0 = solver.step;
-    let mut trace = Vec::new();
-    let crest = 0;
     let has_monitor = !solver.model.monitors.is_empty();
-    let sample_every = (max_steps / 200).max(1);
-    let threshold = analysis.failure_displacement * solver.model.dx;
-    let start = if has_monitor { solver.monitor_displacement(crest) } else { [0.0; 2] };
-    let creep = analysis.failure_creep * solver.model.dx;
+    let crest = 0;
+    let reference = if has_monitor { c.reference(solver) } else { None };
+    let delta = |s: &Solver| reference.map_or(0.0, |u_el| failure::inelastic(s.monitor_displacement(crest), u_el));
+    let mut trace = Vec::new();
+    let mut runaway = false;
     let outcome = relax::relax_while(
         solver,
-        max_steps,
-        sample_every,
+        c.max_steps,
+        (c.max_steps / 200).max(1),
+        |s| trace.push(delta(s)),
+        // Past the collapse threshold the verdict is in: stop rather than follow the
+        // collapse (which only costs time, and can collapse the time step as the debris
+        // piles up).
         |s| {
-            if has_monitor {
-                let d = s.monitor_displacement(crest);
-                trace.push(((d[0] - start[0]).powi(2) + (d[1] - start[1]).powi(2)).sqrt());
-            }
-        },
-        // A crest that has run away by ten times the failure threshold has failed: stop
-        // rather than follow the collapse (which only costs time, and can collapse the
-        // time step as the debris piles up).
-        |s| {
-            if !has_monitor {
-                return true;
-            }
-            let d = s.monitor_displacement(crest);
-            ((d[0] - start[0]).powi(2) + (d[1] - start[1]).powi(2)).sqrt() <= 10.0 * threshold
+            runaway = delta(s) > c.threshold;
+            !runaway
         },
     );
-    let verdict = if outcome.divergence.is_some() {
-        Verdict::Failed
+    let (verdict, stop_reason) = if outcome.divergence.is_some() {
+        (Verdict::Failed, StopReason::Diverged)
     } else {
-        failure::judge(outcome.converged, &trace, threshold, creep)
+        let reason = if outcome.converged {
+            StopReason::Converged
+        } else if runaway {
+            StopReason::Runaway
+        } else {
+            StopReason::MaxSteps
+        };
+        (failure::judge(outcome.converged, &trace, c.threshold, c.creep), reason)
     };
     let (t, s) = crack_counts(solver);
     let n = solver.model.monitors.len();
     let disp: Vec<[f64; 2]> = (0..n).map(|k| solver.monitor_displacement(k)).collect();
     let lvl = Level {
         factor: f,
+        start_factor,
         steps: solver.step - step0,
         converged: outcome.converged,
         stable: verdict == Verdict::Stable,
+        stop_reason,
+        start_unbalanced_force_ratio: start_ratio,
         unbalanced_force_ratio: outcome.ratio,
-        crest_moved: trace.iter().copied().fold(0.0, f64::max),
+        crest_inelastic: trace.iter().copied().fold(0.0, f64::max),
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: solver.kinetic_energy(),
@@ -166,21 +207,44 @@ fn level(
 
 /// Runs the search. On return `solver` holds the first failed state (the failure
 /// mechanism) when there is one, else the last stable state.
-pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_steps: u64) -> StabilityResult {
+///
+/// `height` is the slope height H that scales the collapse and creep thresholds.
+pub fn search(
+    solver: &mut Solver,
+    kind: FactorKind,
+    analysis: &Analysis,
+    max_steps: u64,
+    height: f64,
+) -> StabilityResult {
     let started = Instant::now();
+    let mut criterion = Criterion {
+        kind,
+        elastic: None,
+        threshold: analysis.collapse_displacement * height,
+        creep: analysis.creep_displacement * height,
+        scaled_start: analysis.level_start == LevelStart::Scaled,
+        max_steps,
+    };
     // Geostatic: the in-situ stress under the starting factor, elastically (so that the
     // sudden application of gravity, whose dynamic overshoot would double the stress,
     // breaks nothing); then the material limits are switched on and the same factor is
     // the first level judged.
+    // Kinetic damping (`analysis.geostatic_damping`) relaxes an elastic body about five
+    // times faster than the adaptive damping, which overdamps its slow modes.
     solver.model.material_limits = false;
-    let (_, _, diverged) = level(solver, kind, analysis.start, analysis, max_steps);
+    let level_damping = std::mem::replace(&mut solver.model.damping, analysis.geostatic_damping);
+    let (_, _, diverged) = level(solver, analysis.start, &criterion);
+    solver.model.damping = level_damping;
     solver.model.material_limits = true;
+    if !solver.model.monitors.is_empty() {
+        criterion.elastic = Some((solver.monitor_displacement(0), solver.model.gravity_factor));
+    }
     let geostatic_steps = solver.step;
     let geostatic_seconds = started.elapsed().as_secs_f64();
     let (first, verdict, diverged_first) = match diverged {
         Some(d) => (None, Verdict::Failed, Some(d)),
         None => {
-            let (l, v, d) = level(solver, kind, analysis.start, analysis, max_steps);
+            let (l, v, d) = level(solver, analysis.start, &criterion);
             (Some(l), v, d)
         }
     };
@@ -242,7 +306,7 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
     let mut high = None;
     let mut f = (low + analysis.step).min(analysis.max_factor);
     while high.is_none() {
-        let (lvl, verdict, diverged) = level(solver, kind, f, analysis, max_steps);
+        let (lvl, verdict, diverged) = level(solver, f, &criterion);
         levels.push(lvl);
         match verdict {
             Verdict::Stable => {
@@ -272,7 +336,7 @@ pub fn search(solver: &mut Solver, kind: FactorKind, analysis: &Analysis, max_st
     while high - low > analysis.tolerance {
         let mid = 0.5 * (low + high);
         *solver = low_state.clone();
-        let (lvl, verdict, diverged) = level(solver, kind, mid, analysis, max_steps);
+        let (lvl, verdict, diverged) = level(solver, mid, &criterion);
         levels.push(lvl);
         match verdict {
             Verdict::Stable => {

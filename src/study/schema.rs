@@ -513,15 +513,42 @@ pub struct Analysis {
     /// Factor at which the search gives up with status `no_failure`.
     #[serde(default = "default_max_factor")]
     pub max_factor: f64,
-    /// A level fails when the crest moves more than this many particle spacings during
-    /// it, converged or not (`stability::failure`).
-    #[serde(default = "default_failure_displacement")]
-    pub failure_displacement: f64,
-    /// A non-converged level also fails when the crest moved more than this many
-    /// spacings in the last quarter of the relaxation and at least 0.9 times as much as
-    /// in the quarter before (still moving, not settling).
-    #[serde(default = "default_failure_creep")]
-    pub failure_creep: f64,
+    /// A level has collapsed when the crest's non-elastic displacement (measured from the
+    /// elastic geostatic state scaled to the level's factor) exceeds this fraction of the
+    /// slope height, converged or not (`stability::failure`).
+    #[serde(default = "default_collapse_displacement")]
+    pub collapse_displacement: f64,
+    /// A level that did not converge within `run.max_steps` has also failed when its
+    /// crest moved more than this fraction of the slope height in the last quarter of
+    /// the relaxation and at least 0.9 times as much as in the quarter before.
+    #[serde(default = "default_creep_displacement")]
+    pub creep_displacement: f64,
+    /// How a level starts: `scaled` (the last stable state with displacement and
+    /// stress scaled by F_new/F_old, in equilibrium under the new gravity) or
+    /// `previous` (the last stable state as it is, a sudden load step).
+    #[serde(default)]
+    pub level_start: LevelStart,
+    /// Damping of the elastic geostatic relaxation (the levels use `numerics.damping`):
+    /// kinetic by default, the fastest for an elastic body (README "Cost of a safety
+    /// factor").
+    #[serde(default = "default_geostatic_damping")]
+    pub geostatic_damping: Damping,
+    /// Replaced by `collapse_displacement` (a fraction of the slope height, not of dx);
+    /// accepted only to name the replacement in the error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure_displacement: Option<f64>,
+    /// Replaced by `creep_displacement`; accepted only to name the replacement.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure_creep: Option<f64>,
+}
+
+/// See [`Analysis::level_start`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LevelStart {
+    #[default]
+    Scaled,
+    Previous,
 }
 
 fn default_start() -> f64 {
@@ -536,11 +563,14 @@ fn default_tolerance() -> f64 {
 fn default_max_factor() -> f64 {
     100.0
 }
-fn default_failure_displacement() -> f64 {
-    0.2
+fn default_geostatic_damping() -> Damping {
+    Damping::Kinetic
 }
-fn default_failure_creep() -> f64 {
-    0.05
+fn default_collapse_displacement() -> f64 {
+    0.02
+}
+fn default_creep_displacement() -> f64 {
+    0.002
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -220,8 +220,41 @@ fn check_analysis(c: &mut Checker, a: &Analysis, s: &Study) {
             "must exceed analysis.start",
         );
     }
-    c.range("analysis.failure_displacement", a.failure_displacement, B::Open(0.0), B::Free, "d", "spacings");
-    c.range("analysis.failure_creep", a.failure_creep, B::Open(0.0), B::Free, "creep", "spacings");
+    c.range(
+        "analysis.collapse_displacement",
+        a.collapse_displacement,
+        B::Open(0.0),
+        B::Closed(1.0),
+        "d",
+        "slope heights",
+    );
+    c.range(
+        "analysis.creep_displacement",
+        a.creep_displacement,
+        B::Open(0.0),
+        B::Closed(1.0),
+        "creep",
+        "slope heights",
+    );
+    if let Damping::Viscous { coefficient } = a.geostatic_damping {
+        c.range("analysis.geostatic_damping.viscous.coefficient", coefficient, B::Closed(0.0), B::Free, "c", "1/s");
+    }
+    if a.failure_displacement.is_some() {
+        c.fail(
+            "analysis.failure_displacement",
+            "analysis.failure_displacement (spacings) was replaced by analysis.collapse_displacement, \
+             a fraction of the slope height (default 0.02): remove it or use the new key"
+                .into(),
+        );
+    }
+    if a.failure_creep.is_some() {
+        c.fail(
+            "analysis.failure_creep",
+            "analysis.failure_creep (spacings) was replaced by analysis.creep_displacement, \
+             a fraction of the slope height (default 0.002): remove it or use the new key"
+                .into(),
+        );
+    }
     match a.method {
         AnalysisMethod::GravityIncrease if s.gravity <= 0.0 => {
             c.fail("analysis.method", "analysis.method gravity_increase needs gravity > 0".into())

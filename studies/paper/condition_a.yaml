@@ -64,7 +64,6 @@ analysis:
   step: 0.25
   tolerance: 0.05
   max_factor: 5.0
-  failure_displacement: 0.2
 numerics:
   artificial_stress: 0.0
   damping: adaptive

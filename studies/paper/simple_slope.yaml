@@ -34,7 +34,6 @@ analysis:
   step: 0.5
   tolerance: 0.02
   max_factor: 10.0
-  failure_displacement: 0.2
 numerics:
   artificial_stress: 0.0
   damping: adaptive
