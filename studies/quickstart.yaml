@@ -11,8 +11,10 @@
 #
 # Fissure faces keep only frictionless compressive contact, so a block cut out by a
 # fissure that daylights on the face can slide under its own weight: with the
-# gravity-increase failure criterion (crest moving > 0.2 dx during a level) about
-# four of the six runs end `unstable_at_start`, which `summarize` counts as failures.
+# gravity-increase failure criterion (the crest's non-elastic movement passes
+# 0.02 x the slope height, or it still creeps at run.max_steps) three of the six
+# runs end `unstable_at_start` (which `summarize` counts as failures) and two more
+# get SF 1.0 and 2.0.
 #
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3)
 # so that it finishes quickly; for real numbers refine `scene.spacing`,
