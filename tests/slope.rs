@@ -60,7 +60,7 @@ fn assert_bisection(r: &RunResult, start: f64, step: f64, tolerance: f64) {
 fn vertical_cut_bisects_to_its_stability_number_at_dx_1m() {
     let r = coarse_cut();
     assert_eq!(r.status(), "ok", "{}", r.outcome.message());
-    let n = figure(&r, "stability_number");
+    let n = figure(r, "stability_number");
     assert!((3.6..=4.7).contains(&n), "N = {n} (reference 3.78, 3.64-3.83)");
     assert_bisection(r, 1.0, 0.5, 0.02);
     // The scaled start begins near equilibrium: an elastic level's unbalanced force at

@@ -43,9 +43,9 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
     let fixed: Vec<bool> = (0..solver.model.particles.len()).map(|i| is_fixed_wall(&solver.model, i)).collect();
     let eos = solver.model.eos;
     let p = &mut solver.model.particles;
-    for i in 0..p.len() {
+    for (i, &fixed_wall) in fixed.iter().enumerate() {
         let solid = p.kind[i] == Kind::Solid;
-        if !solid && !fixed[i] {
+        if !solid && !fixed_wall {
             continue;
         }
         if solid {
