@@ -2,6 +2,7 @@
 //! checks, and relaxation to equilibrium.
 
 pub mod checks;
+pub mod compiled;
 pub mod constitutive;
 pub mod cuts;
 pub mod effects;
@@ -10,6 +11,8 @@ pub mod integrator;
 pub mod model;
 pub mod passes;
 pub mod relax;
+pub mod status;
+pub mod terms;
 pub mod timestep;
 
 pub use effects::Effects;
@@ -17,3 +20,4 @@ pub use history::History;
 pub use integrator::Solver;
 pub use model::Model;
 pub use relax::{RelaxOutcome, RunOutcome};
+pub use status::RunStatus;

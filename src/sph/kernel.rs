@@ -5,7 +5,7 @@
 //!
 //! The paper's Eq. 1 leaves the kernel open; physics-notes.md gives these forms.
 
-use crate::study::schema::KernelKind;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// A kernel with its smoothing length baked in.
@@ -109,6 +109,13 @@ impl Kernel {
         };
         self.norm_dw * dwdq_over / r
     }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelKind {
+    CubicSpline,
+    WendlandC2,
 }
 
 #[cfg(test)]

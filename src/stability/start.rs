@@ -32,7 +32,6 @@
 //! load: its levels start as they are.
 
 use crate::solver::Solver;
-use crate::solver::passes::is_fixed_wall;
 use crate::sph::Kind;
 
 /// Scales the solver's displacement (solids) and stress (solids and fixed walls, which
@@ -40,11 +39,11 @@ use crate::sph::Kind;
 /// zeroed. The caller then calls
 /// `Solver::state_changed` (neighbour lists, forces, time step).
 pub fn scale_state(solver: &mut Solver, r: f64) {
-    let fixed: Vec<bool> = (0..solver.model.particles.len()).map(|i| is_fixed_wall(&solver.model, i)).collect();
     let eos = solver.model.eos;
     let p = &mut solver.model.particles;
-    for (i, &fixed_wall) in fixed.iter().enumerate() {
+    for i in 0..p.len() {
         let solid = p.kind[i] == Kind::Solid;
+        let fixed_wall = p.is_fixed_wall(i);
         if !solid && !fixed_wall {
             continue;
         }
