@@ -5,5 +5,6 @@
 pub mod failure;
 pub mod search;
 pub mod settings;
+pub mod start;
 
 pub use search::{FactorKind, Level, StabilityResult, search};

@@ -16,7 +16,7 @@ pub use crate::random::dist::{DIST_FORMS, Dist, RandomDist};
 pub use crate::random::fissures::{FissureGenerator, Fissures};
 pub use crate::random::heterogeneity::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
 pub use crate::sph::kernel::KernelKind;
-pub use crate::stability::settings::{Analysis, AnalysisMethod};
+pub use crate::stability::settings::{Analysis, AnalysisMethod, LevelStart};
 
 /// One study: a scene, a material, the physics switches, and optionally a design that
 /// expands it into many runs.
