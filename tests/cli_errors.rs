@@ -91,3 +91,23 @@ fn bad_override_names_the_set_argument() {
     assert_eq!(code, 2);
     assert!(err.contains("--set") && err.contains("material.poisson_ratio"), "{err}");
 }
+
+/// The joint contact's keys (physics::joint_contact) are range-checked with the key,
+/// line and allowed range.
+#[test]
+fn joint_friction_keys_are_range_checked() {
+    let fissured =
+        format!("{GOOD}fissures: {{count: 1, length: 0.2, dip: 30.0, friction_angle: 95.0, cohesion: -1.0}}\n");
+    let (code, err) = run_with(&fissured, &[]);
+    assert_eq!(code, 2);
+    assert!(err.contains("fissures.friction_angle") && err.contains("95") && err.contains("< 90"), "{err}");
+    assert!(err.contains("fissures.cohesion") && err.contains("c_j ≥ 0"), "{err}");
+    let brittle = GOOD.replace(
+        "  model: elastic\n",
+        "  model: brittle\n  tensile_strength: 1.0e5\n  cohesion: 1.0e5\n  friction_angle: 30.0\n",
+    );
+    let (code, err) =
+        run_with(&format!("{brittle}fracture: {{coupling: pairwise, residual_friction_angle: -3.0}}\n"), &[]);
+    assert_eq!(code, 2);
+    assert!(err.contains("fracture.residual_friction_angle") && err.contains("-3") && err.contains(":19"), "{err}");
+}

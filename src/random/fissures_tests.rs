@@ -5,7 +5,16 @@ use crate::random::lcg::MINSTD_M;
 use crate::study::schema::{Dist, RandomDist};
 
 fn spec(count: u64, length: Dist, dip: Dist, generator: FissureGenerator) -> Fissures {
-    Fissures { density: None, count: Some(count), length, dip, region: None, generator }
+    Fissures {
+        density: None,
+        count: Some(count),
+        length,
+        dip,
+        region: None,
+        generator,
+        friction_angle: 30.0,
+        cohesion: 0.0,
+    }
 }
 
 const BBOX: [[f64; 2]; 2] = [[0.0, 0.0], [509.0, 486.0]];

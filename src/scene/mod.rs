@@ -13,6 +13,7 @@ use crate::physics::artificial_stress::ArtificialStress;
 use crate::physics::eos::EquationOfState;
 use crate::physics::fracture::FractureCoupling;
 use crate::physics::hourglass::HourglassControl;
+use crate::physics::joint_contact::{Coulomb, JointContact};
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::solver::Model;
 use crate::solver::constitutive::Constitutive;
@@ -97,10 +98,14 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         MaterialModel::Brittle => Constitutive::Brittle,
         MaterialModel::MohrCoulomb => Constitutive::MohrCoulomb,
     };
-    let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty()).then(|| {
-        let f = study.fracture.unwrap_or(Fracture { coupling: DEFAULT_COUPLING, damaged: DamagedContact::Contact });
-        FractureCoupling { coupling: f.coupling, damaged: f.damaged }
+    let fracture_spec = study.fracture.unwrap_or(Fracture {
+        coupling: DEFAULT_COUPLING,
+        damaged: DamagedContact::Contact,
+        residual_friction_angle: None,
     });
+    let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty())
+        .then_some(FractureCoupling { coupling: fracture_spec.coupling, damaged: fracture_spec.damaged });
+    let joints = fracture.filter(FractureCoupling::keeps_contact).map(|_| joint_contact(study, &fracture_spec));
     let eos = match study.material.eos {
         Eos::Linear => EquationOfState::Linear,
         Eos::MieGruneisen(mg) => EquationOfState::MieGruneisen { gamma: mg.gamma, b0: mg.b0, c0: mg.c0 },
@@ -141,6 +146,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         strength_factor: 1.0,
         fracture,
         fissures,
+        joints,
         heterogeneous: study.heterogeneity.is_some(),
         external,
         slip_velocity: Vec::new(),
@@ -148,6 +154,20 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         body_length,
     };
     Ok(SceneModel { model, body })
+}
+
+/// The frictional contact of fissure faces and broken rock (physics::joint_contact):
+/// `fissures.friction_angle` and `fissures.cohesion` for the joints (their defaults
+/// without fissures), `fracture.residual_friction_angle` for broken rock, by default
+/// the material's friction angle (the joints' for a material without one, which has no
+/// broken rock).
+fn joint_contact(study: &Study, fracture: &Fracture) -> JointContact {
+    let (phi_j, c_j) = study
+        .fissures
+        .as_ref()
+        .map_or((crate::study::schema::DEFAULT_JOINT_FRICTION, 0.0), |f| (f.friction_angle, f.cohesion));
+    let phi_r = fracture.residual_friction_angle.or(study.material.friction_angle).unwrap_or(phi_j);
+    JointContact { joint: Coulomb::new(phi_j, c_j), residual: Coulomb::new(phi_r, 0.0), state: Default::default() }
 }
 
 /// Wall layers so that a solid particle's support is always full: at least three,

@@ -59,6 +59,9 @@ impl Effects {
         if self.fissures {
             names.push("fissures_rfgm".into());
         }
+        if model.joints.is_some() {
+            names.push("joint_contact_coulomb".into());
+        }
         if self.heterogeneity {
             names.push("heterogeneity_weibull".into());
         }

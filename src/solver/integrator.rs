@@ -13,7 +13,7 @@ use super::constitutive;
 use super::cuts;
 use super::passes::{self, Rate};
 use super::{Effects, Model, timestep};
-use crate::physics::damping;
+use crate::physics::{damping, joint_contact};
 use crate::sph::{Kind, NeighbourList, neighbours, reduce};
 use crate::study::schema::Damping;
 use rayon::prelude::*;
@@ -90,6 +90,11 @@ impl Solver {
         } else {
             cuts::pair_cuts(&nl, &model.particles, &near_fissures, &model.fissures)
         };
+        if let Some(jc) = &mut model.joints {
+            // The particles were just reordered: no earlier history applies.
+            jc.state = Default::default();
+            jc.state.follow(&nl, &model.particles, &near_fissures, &model.fissures);
+        }
         let mut solver = Solver {
             model,
             effects,
@@ -211,9 +216,11 @@ impl Solver {
         self.update_state(dt);
 
         self.drift(dt);
-        if self.nl.update(&self.model.particles.x, &self.model.particles.y) && !self.model.fissures.is_empty() {
+        let rebuilt = self.nl.update(&self.model.particles.x, &self.model.particles.y);
+        if rebuilt && !self.model.fissures.is_empty() {
             self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
         }
+        self.update_joints(rebuilt, dt);
         self.evaluate_forces();
         self.kick(half);
 
@@ -221,6 +228,32 @@ impl Solver {
         self.time += dt;
         self.step += 1;
         checks::check_particles(&self.model.particles, self.step, self.time)
+    }
+
+    /// The joint contact's shear history (physics::joint_contact): carried over a
+    /// neighbour-list rebuild, then advanced by the step's relative velocities v½.
+    fn update_joints(&mut self, rebuilt: bool, dt: f64) {
+        let Some(mut jc) = self.model.joints.take() else { return };
+        let m = &self.model;
+        if rebuilt {
+            jc.state.follow(&self.nl, &m.particles, &self.near_fissures, &m.fissures);
+        }
+        let cuts = &self.cuts;
+        let contact = |k: usize, i: usize, j: usize| {
+            m.particles.kind[i] == Kind::Solid
+                && m.particles.kind[j] == Kind::Solid
+                && passes::pair_mode(m, cuts, k, i, j) == passes::PairMode::Contact
+        };
+        let inputs = joint_contact::StepInputs {
+            fissures: &m.fissures,
+            kernel: m.kernel,
+            viscosity: m.viscosity.as_ref(),
+            sound_speed: &self.sound_speed,
+            dt,
+            strength_factor: m.strength_factor,
+        };
+        joint_contact::update_shear(&mut jc, &m.particles, &self.nl, &inputs, contact);
+        self.model.joints = Some(jc);
     }
 
     fn kick(&mut self, half: f64) {

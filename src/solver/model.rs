@@ -5,6 +5,7 @@ use crate::physics::artificial_stress::ArtificialStress;
 use crate::physics::eos::EquationOfState;
 use crate::physics::fracture::FractureCoupling;
 use crate::physics::hourglass::HourglassControl;
+use crate::physics::joint_contact::JointContact;
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::random::fissures::Fissure;
 use crate::sph::{Kernel, Particles};
@@ -50,6 +51,9 @@ pub struct Model {
     /// Pre-existing fissures: pairs whose reference positions lie on either side of one
     /// never interact (except by contact).
     pub fissures: Vec<Fissure>,
+    /// Frictional contact of fissure faces and broken rock, with its per-pair shear
+    /// history (`None` without `fracture.damaged: contact`).
+    pub joints: Option<JointContact>,
     /// Roller walls: the solid's velocity extrapolated onto each wall particle (its
     /// tangential part is what the wall "moves" with for velocity gradients); empty
     /// until the first wall pass.

@@ -9,6 +9,7 @@ use super::Model;
 use crate::physics::{
     continuity, energy, eos,
     hourglass::{self, DeformationGradient},
+    joint_contact::JointContact,
     momentum,
     stress_rate::{self, VelocityGradient},
     walls::{self, WallStress},
@@ -45,7 +46,7 @@ fn relative_velocity(model: &Model, i: usize, j: usize) -> (f64, f64) {
 
 /// How pair (i, j) interacts (physics::fracture, "The ξ coupling").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum PairMode {
+pub(crate) enum PairMode {
     Full,
     /// Broken, but still pushes: compressive pressure only.
     Contact,
@@ -54,7 +55,7 @@ enum PairMode {
 
 /// `k` is the pair's position in the neighbour list (for the fissure cuts).
 #[inline]
-fn pair_mode(model: &Model, cuts: &[bool], k: usize, i: usize, j: usize) -> PairMode {
+pub(crate) fn pair_mode(model: &Model, cuts: &[bool], k: usize, i: usize, j: usize) -> PairMode {
     let Some(fc) = &model.fracture else { return PairMode::Full };
     let cut = !cuts.is_empty() && cuts[k];
     let w = if cut { 0.0 } else { fc.weight(model.particles.xi[i], model.particles.xi[j]) };
@@ -449,6 +450,14 @@ fn pair_acceleration(
     }
     let r = r2.sqrt();
     let (w, f) = kernel.w_and_grad_factor(r);
+    if let (PairMode::Contact, Kind::Solid, Some(jc)) = (mode, p.kind[j], &model.joints) {
+        // Frictional joint contact (physics::joint_contact), viscosity on the normal
+        // relative velocity only.
+        let frame = jc.frame(&model.fissures, p, k, i, j, [dx, dy, r], f);
+        let v = model.viscosity.as_ref();
+        let normal = JointContact::normal_term(p, v, kernel.h, sound_speed, &frame, (i, j), [dx, dy, r]);
+        return jc.acceleration(p, &frame, k, j, i, normal);
+    }
     let (gx, gy) = (f * dx, f * dy);
     // With the kernel correction the stress term goes through `corrected` below.
     let corrected = mode == PairMode::Full && !inputs.correction.is_empty();

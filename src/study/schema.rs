@@ -362,6 +362,10 @@ pub struct Fracture {
     /// What a damaged pair keeps.
     #[serde(default)]
     pub damaged: DamagedContact,
+    /// Friction angle φ_r (degrees) of broken rock's contacts (physics::joint_contact);
+    /// default: the material's friction angle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_friction_angle: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -429,6 +433,20 @@ pub struct Fissures {
     pub region: Option<[[f64; 2]; 2]>,
     #[serde(default)]
     pub generator: FissureGenerator,
+    /// Friction angle φ_j of the fissure faces (degrees), physics::joint_contact.
+    #[serde(default = "default_joint_friction")]
+    pub friction_angle: f64,
+    /// Cohesion c_j of the fissure faces (Pa).
+    #[serde(default)]
+    pub cohesion: f64,
+}
+
+/// `fissures.friction_angle` when not given (degrees): a typical basic friction angle
+/// of smooth rock joints (Barton & Choubey 1977 list 25–35° for most rocks).
+pub const DEFAULT_JOINT_FRICTION: f64 = 30.0;
+
+fn default_joint_friction() -> f64 {
+    DEFAULT_JOINT_FRICTION
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -36,6 +36,9 @@ pub(crate) fn validate(study: &Study) -> Vec<Problem> {
             ),
         );
     }
+    if let Some(phi) = study.fracture.and_then(|f| f.residual_friction_angle) {
+        c.range("fracture.residual_friction_angle", phi, B::Closed(0.0), B::Open(90.0), "φ_r", "°");
+    }
     if let Some(h) = &study.heterogeneity {
         check_heterogeneity(&mut c, h, &study.material);
     }

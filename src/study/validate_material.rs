@@ -181,6 +181,8 @@ pub(crate) fn check_fissures(c: &mut Checker, f: &Fissures) {
             c.at_least("fissures.count", n, 1);
         }
     }
+    c.range("fissures.friction_angle", f.friction_angle, B::Closed(0.0), B::Open(90.0), "φ_j", "°");
+    c.range("fissures.cohesion", f.cohesion, B::Closed(0.0), B::Free, "c_j", "Pa");
     check_dist(c, "fissures.length", &f.length, true, None);
     check_dist(c, "fissures.dip", &f.dip, false, Some((-90.0, 180.0)));
     if let Some([[x0, y0], [x1, y1]]) = f.region
