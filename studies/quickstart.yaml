@@ -4,15 +4,14 @@
 #
 # A 20 m high, 60 degree slope at 1 m particle spacing (about 460 solid particles),
 # elastic-perfectly plastic Mohr-Coulomb rock mass cut by 6 random fissures (RFGM,
-# pairs across a fissure do not interact, fissure particles keep only compressive
-# contact), analysed by the gravity increase method. The design compares short
+# pairs across a fissure interact only through the frictional joint contact),
+# analysed by the gravity increase method. The design compares short
 # (mean 4 m) and long (mean 8 m) fissures, 3 replicates each. Replicate r of both
 # cases uses the same random draws (common random numbers).
 #
-# Fissure faces keep only frictionless compressive contact, so a block cut out by a
-# fissure that daylights on the face can slide under its own weight: with the
-# gravity-increase failure criterion (crest moving > 0.2 dx during a level) about
-# four of the six runs end `unstable_at_start`, which `summarize` counts as failures.
+# Fissure faces are frictional joints (fissures.friction_angle, default 30 deg;
+# fissures.cohesion, default 0; README "Joints"): 5 of the 6 runs end ok and one
+# `unstable_at_start` (with frictionless faces it was 4 of 6 `unstable_at_start`).
 #
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3)
 # so that it finishes quickly; for real numbers refine `scene.spacing`,
