@@ -178,6 +178,7 @@ impl JointContact {
     /// The frame of the `k`-th stored pair (i, j) at separation r_ij = (dx, dy), |r| = r,
     /// kernel gradient factor `f`.
     #[inline]
+    #[allow(clippy::too_many_arguments)] // a pair's indices and geometry, as pass B has them
     pub fn frame(
         &self,
         fissures: &[Fissure],
