@@ -16,7 +16,7 @@ use common::with_threads;
 use iksph::random::fissures::Fissure;
 use iksph::scene;
 use iksph::solver::Solver;
-use iksph::sph::{Kind, Particles};
+use iksph::sph::{Kind, Particles, WallKind};
 use iksph::study::{expand, load_study_str};
 
 const TEMPLATE: &str = r#"
@@ -88,7 +88,8 @@ fn blocks(s: &Setup) -> Blocks {
             } else {
                 continue;
             };
-            p.push(kind, x, y, rho * DX * DX, rho, bulk, shear, [0.0, 0.0]);
+            let wall = (kind == Kind::Wall).then_some(WallKind::Fixed);
+            p.push(wall, x, y, rho * DX * DX, rho, bulk, shear);
         }
     }
     m.fissures = vec![Fissure::from_centre(c[0], c[1], 4.0 * ll, s.alpha)];
@@ -165,7 +166,7 @@ impl Blocks {
     /// A damping coefficient near critical for the block's lowest modes.
     fn damp(&mut self, on: bool) {
         let c = 2.0 * std::f64::consts::PI * self.solver.model.wave_speed / (4.0 * 0.75);
-        self.solver.damping_coefficient = if on { c } else { 0.0 };
+        self.solver.set_damping_coefficient(if on { c } else { 0.0 });
     }
 
     /// Applies the load `set(s)` ramped over `ramp` steps with damping, then holds it
@@ -204,7 +205,7 @@ fn a_frictionless_block_slides() {
 fn hold_on_incline(friction: f64) -> (f64, f64) {
     let mut b = blocks(&Setup { friction, ..Default::default() });
     b.settle(1500, 0, |b, s| b.gravity(20.0, s));
-    b.solver.damping_coefficient = 20.0;
+    b.solver.set_damping_coefficient(20.0);
     b.steps(4000);
     let before = b.slip();
     b.steps(2000);
@@ -336,6 +337,7 @@ fn joint_contact_conserves_momentum() {
     let p = &mut m.particles;
     for i in 0..p.len() {
         p.kind[i] = Kind::Solid;
+        p.wall[i] = None;
         let up = b.upper.binary_search(&i).is_ok();
         let s = if up { 1.0 } else { -0.6 };
         p.vx[i] = s * (2.0 * b.t[0] - 0.3 * b.n[0]);

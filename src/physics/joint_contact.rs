@@ -331,12 +331,11 @@ pub fn update_shear(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sph::Kind;
 
     fn row(xs: &[f64]) -> Particles {
         let mut p = Particles::default();
         for &x in xs {
-            p.push(Kind::Solid, x, 0.0, 1.0, 1.0, 1.0, 1.0, [0.0, 0.0]);
+            p.push(None, x, 0.0, 1.0, 1.0, 1.0, 1.0);
         }
         p
     }

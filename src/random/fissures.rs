@@ -18,10 +18,9 @@
 //! Every particle within d = 1.1·dx of a search point (distance ≤ d) is a fissure
 //! particle. A uniform grid (cell ≥ d) makes it O(particles + search points).
 
-use super::dist::{UniformSource, check, sample, sample_positive};
+use super::dist::{Dist, UniformSource, check, sample, sample_positive};
 use super::lcg::Minstd;
 use super::streams::{Stream, rng_for};
-use crate::study::schema::{FissureGenerator, Fissures};
 use serde::{Deserialize, Serialize};
 
 /// One straight fissure: end points, length fl (m) and dip θ (degrees).
@@ -243,6 +242,50 @@ pub fn segment_crosses(fissure: &Fissure, a: (f64, f64), b: (f64, f64)) -> bool 
         || (d2 == 0.0 && on_segment(a, b, q))
         || (d3 == 0.0 && on_segment(p, q, a))
         || (d4 == 0.0 && on_segment(p, q, b))
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fissures {
+    /// Fissures per m² of the generation region (Q); exclusive with `count`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Number of fissures N; exclusive with `density`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    /// Fissure length fl (m).
+    pub length: Dist,
+    /// Dip θ (degrees from horizontal, counter-clockwise).
+    pub dip: Dist,
+    /// Generation region [[x0, y0], [x1, y1]]; default: the body's bounding box.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub region: Option<[[f64; 2]; 2]>,
+    #[serde(default)]
+    pub generator: FissureGenerator,
+    /// Friction angle φ_j of the fissure faces (degrees), physics::joint_contact.
+    #[serde(default = "default_joint_friction")]
+    pub friction_angle: f64,
+    /// Cohesion c_j of the fissure faces (Pa).
+    #[serde(default)]
+    pub cohesion: f64,
+}
+
+/// `fissures.friction_angle` when not given (degrees): a typical basic friction angle
+/// of smooth rock joints (Barton & Choubey 1977 list 25–35° for most rocks).
+pub const DEFAULT_JOINT_FRICTION: f64 = 30.0;
+
+fn default_joint_friction() -> f64 {
+    DEFAULT_JOINT_FRICTION
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FissureGenerator {
+    /// Eq. 10 with MINSTD constants (a = 16807, c = 0, M = 2³¹ − 1): the paper's method.
+    Lcg,
+    /// ChaCha8 sub-stream of the run seed (default).
+    #[default]
+    Chacha,
 }
 
 #[cfg(test)]

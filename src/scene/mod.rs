@@ -165,7 +165,7 @@ fn joint_contact(study: &Study, fracture: &Fracture) -> JointContact {
     let (phi_j, c_j) = study
         .fissures
         .as_ref()
-        .map_or((crate::study::schema::DEFAULT_JOINT_FRICTION, 0.0), |f| (f.friction_angle, f.cohesion));
+        .map_or((crate::random::fissures::DEFAULT_JOINT_FRICTION, 0.0), |f| (f.friction_angle, f.cohesion));
     let phi_r = fracture.residual_friction_angle.or(study.material.friction_angle).unwrap_or(phi_j);
     JointContact { joint: Coulomb::new(phi_j, c_j), residual: Coulomb::new(phi_r, 0.0), state: Default::default() }
 }

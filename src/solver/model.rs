@@ -2,6 +2,7 @@
 
 use super::constitutive::Constitutive;
 use crate::physics::artificial_stress::ArtificialStress;
+use crate::physics::damping::Damping;
 use crate::physics::eos::EquationOfState;
 use crate::physics::fracture::FractureCoupling;
 use crate::physics::hourglass::HourglassControl;
@@ -9,7 +10,6 @@ use crate::physics::joint_contact::JointContact;
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::random::fissures::Fissure;
 use crate::sph::{Kernel, Particles};
-use crate::study::schema::Damping;
 
 /// A point whose displacement is recorded: the particle nearest to it at the start.
 #[derive(Debug, Clone, PartialEq)]
