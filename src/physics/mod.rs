@@ -6,7 +6,9 @@
 //! the Jaumann Hooke rate), `kernel_correction`, `energy`, `xsph`.
 //! Pass B (forces, needs stresses): `momentum`, `viscosity`, `artificial_stress`,
 //! `kernel_correction`, `hourglass`, the broken-pair contact of `fracture`, `walls`
-//! (their stress is extrapolated just before pass B).
+//! (their stress is extrapolated just before pass B), `joint_contact` (frictional
+//! contact of fissure faces and broken rock in place of the broken-pair contact; its
+//! shear history is updated once per step after the drift).
 //! Per particle: `eos`, `plasticity`, `fracture` (criteria, the ξ pair mode), `damping`.
 
 pub mod artificial_stress;
@@ -16,6 +18,7 @@ pub mod energy;
 pub mod eos;
 pub mod fracture;
 pub mod hourglass;
+pub mod joint_contact;
 pub mod kernel_correction;
 pub mod momentum;
 pub mod nonlocal_strength;

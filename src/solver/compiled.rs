@@ -44,9 +44,10 @@ fn pair_rank(t: &PairTerm) -> u8 {
     match t {
         PairTerm::Stress { .. } => 0,
         PairTerm::DamagedContact => 1,
-        PairTerm::ArtificialStress(_) => 2,
-        PairTerm::Viscosity(_) => 3,
-        PairTerm::Hourglass(_) => 4,
+        PairTerm::JointContact(_) => 2,
+        PairTerm::ArtificialStress(_) => 3,
+        PairTerm::Viscosity(_) => 4,
+        PairTerm::Hourglass(_) => 5,
     }
 }
 
@@ -108,6 +109,8 @@ pub struct PairSet {
     /// `Some(corrected)` for the stress term.
     stress: Option<bool>,
     damaged_contact: bool,
+    /// `Some(viscosity)` for the joint contact.
+    joint_contact: Option<Option<MonaghanViscosity>>,
     artificial_stress: Option<ArtificialStress>,
     viscosity: Option<MonaghanViscosity>,
     hourglass: Option<HourglassControl>,
@@ -121,6 +124,7 @@ impl PairSet {
             match *t {
                 PairTerm::Stress { corrected } => s.stress = Some(corrected),
                 PairTerm::DamagedContact => s.damaged_contact = true,
+                PairTerm::JointContact(v) => s.joint_contact = Some(v),
                 PairTerm::ArtificialStress(a) => s.artificial_stress = Some(a),
                 PairTerm::Viscosity(v) => s.viscosity = Some(v),
                 PairTerm::Hourglass(h) => s.hourglass = Some(h),
@@ -146,12 +150,15 @@ impl PairSet {
         }
     }
 
-    /// `PairTerm::force` of every term, in list order (only the corrected stress and
-    /// the hourglass control add a direct force).
+    /// `PairTerm::force` of every term, in list order (only the corrected stress, the
+    /// joint contact and the hourglass control add a direct force).
     #[inline(always)]
     pub fn force(&self, c: &ForceContext, q: &ForcePair, f: &mut [f64; 2]) {
         if let Some(true) = self.stress {
             PairTerm::Stress { corrected: true }.force(c, q, f);
+        }
+        if let Some(v) = self.joint_contact {
+            PairTerm::JointContact(v).force(c, q, f);
         }
         if let Some(h) = self.hourglass {
             PairTerm::Hourglass(h).force(c, q, f);

@@ -65,6 +65,12 @@ pub enum PairTerm {
     },
     /// The compressive contact pressure of broken pairs (physics::fracture).
     DamagedContact,
+    /// The Coulomb joint contact (physics::joint_contact) of broken pairs to solid
+    /// neighbours (`fracture.damaged: contact`, `Model::joints`): on those pairs it
+    /// replaces `DamagedContact` and `Viscosity` (its normal force has the compressive
+    /// pressures and the viscosity on the normal relative velocity, the viscosity given
+    /// here); pairs with walls keep `DamagedContact`.
+    JointContact(Option<MonaghanViscosity>),
     ArtificialStress(ArtificialStress),
     Viscosity(MonaghanViscosity),
     Hourglass(HourglassControl),
@@ -145,6 +151,7 @@ impl Effects {
         let pairs = [
             Some(PairTerm::Stress { corrected: correct }),
             keeps_contact.then_some(PairTerm::DamagedContact),
+            model.joints.as_ref().map(|_| PairTerm::JointContact(model.viscosity)),
             model.artificial_stress.map(PairTerm::ArtificialStress),
             model.viscosity.map(PairTerm::Viscosity),
             model.hourglass.map(PairTerm::Hourglass),
@@ -234,6 +241,7 @@ impl Effects {
             names.push(match t {
                 PairTerm::Stress { .. } => "momentum",
                 PairTerm::DamagedContact => "damaged_contact",
+                PairTerm::JointContact(_) => "joint_contact_coulomb",
                 PairTerm::ArtificialStress(_) => "artificial_stress",
                 PairTerm::Viscosity(_) => "artificial_viscosity",
                 PairTerm::Hourglass(_) => "hourglass_control",

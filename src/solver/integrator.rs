@@ -17,7 +17,7 @@ use super::terms::{PairInputs, Rate};
 use super::{Effects, Model, timestep};
 use crate::physics::damping::{self, BodyScale, Damper};
 use crate::physics::fracture::PairMode;
-use crate::physics::walls;
+use crate::physics::{joint_contact, walls};
 use crate::sph::reduce::{self, for_each_particle, map_particles};
 use crate::sph::{Kind, NeighbourList, neighbours};
 use rayon::prelude::*;
@@ -88,6 +88,11 @@ impl Solver {
             cuts::pair_cuts(&nl, &model.particles, &near_fissures, &model.fissures)
         };
         let nonlocal = NonlocalNeighbours::of(&model, effects.nonlocal_length(), skin);
+        if let Some(jc) = &mut model.joints {
+            // The particles were just reordered: no earlier history applies.
+            jc.state = Default::default();
+            jc.state.follow(&nl, &model.particles, &near_fissures, &model.fissures);
+        }
         let mut solver = Solver {
             model,
             nonlocal,
@@ -163,6 +168,12 @@ impl Solver {
         self.damper.coefficient
     }
 
+    /// Sets the current damping coefficient c (1/s) by hand (tests driving a relaxation
+    /// themselves; the damping policy may change it again after a step).
+    pub fn set_damping_coefficient(&mut self, c: f64) {
+        self.damper.coefficient = c;
+    }
+
     pub fn kinetic_energy(&self) -> f64 {
         damping::kinetic_energy(&self.model.particles)
     }
@@ -218,7 +229,8 @@ impl Solver {
         self.update_state(dt);
 
         self.drift(dt);
-        if self.nl.update(&self.model.particles.x, &self.model.particles.y) {
+        let rebuilt = self.nl.update(&self.model.particles.x, &self.model.particles.y);
+        if rebuilt {
             if !self.model.fissures.is_empty() {
                 self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
             }
@@ -226,6 +238,7 @@ impl Solver {
                 n.rebuild(&self.model);
             }
         }
+        self.update_joints(rebuilt, dt);
         self.evaluate_forces();
         self.kick(half);
 
@@ -234,6 +247,32 @@ impl Solver {
         self.time += dt;
         self.step += 1;
         checks::check_particles(&self.model.particles, self.step, self.time)
+    }
+
+    /// The joint contact's shear history (physics::joint_contact): carried over a
+    /// neighbour-list rebuild, then advanced by the step's relative velocities v½.
+    fn update_joints(&mut self, rebuilt: bool, dt: f64) {
+        let Some(mut jc) = self.model.joints.take() else { return };
+        let m = &self.model;
+        if rebuilt {
+            jc.state.follow(&self.nl, &m.particles, &self.near_fissures, &m.fissures);
+        }
+        let pass = self.pass();
+        let contact = |k: usize, i: usize, j: usize| {
+            m.particles.kind[i] == Kind::Solid
+                && m.particles.kind[j] == Kind::Solid
+                && pass.mode(k, i, j) == PairMode::Contact
+        };
+        let inputs = joint_contact::StepInputs {
+            fissures: &m.fissures,
+            kernel: m.kernel,
+            viscosity: m.viscosity.as_ref(),
+            sound_speed: &self.sound_speed,
+            dt,
+            strength_factor: m.strength_factor,
+        };
+        joint_contact::update_shear(&mut jc, &m.particles, &self.nl, &inputs, contact);
+        self.model.joints = Some(jc);
     }
 
     fn kick(&mut self, half: f64) {

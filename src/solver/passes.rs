@@ -178,7 +178,8 @@ impl Pass<'_> {
 
     fn force_context<'a>(&'a self, inputs: &'a PairInputs, sound_speed: &'a [f64]) -> ForceContext<'a> {
         let (p, kernel, slip) = (&self.model.particles, self.model.kernel, &self.model.slip_velocity[..]);
-        ForceContext { p, kernel, inputs, sound_speed, slip, cuts: self.cuts, dt: self.dt }
+        let (joints, fissures) = (self.model.joints.as_ref(), &self.model.fissures[..]);
+        ForceContext { p, kernel, inputs, sound_speed, slip, cuts: self.cuts, dt: self.dt, joints, fissures }
     }
 
     /// Total force (per unit thickness) that the wall particles selected by `select`
@@ -222,7 +223,7 @@ impl Pass<'_> {
             return [0.0; 2];
         }
         let (w, f) = c.kernel.w_and_grad_factor(r2.sqrt());
-        let q = ForcePair { i, j, k, mode, dx, dy, r2, w, gx: f * dx, gy: f * dy };
+        let q = ForcePair { i, j, k, mode, dx, dy, r2, w, f, gx: f * dx, gy: f * dy };
         let mut t = [0.0; 3];
         self.effects.pair_set.tensor(c, &q, &mut t);
         let mut a = momentum::pair_acceleration(p.mass[j], t, q.gx, q.gy);

@@ -4,10 +4,12 @@
 
 use super::effects::{PairTerm, RateTerm};
 use crate::physics::fracture::{self, PairMode};
+use crate::physics::joint_contact::JointContact;
 use crate::physics::kernel_correction::CorrectedSums;
 use crate::physics::stress_rate::{self, VelocityGradient};
 use crate::physics::xsph::Xsph;
 use crate::physics::{continuity, energy, momentum, walls};
+use crate::random::fissures::Fissure;
 use crate::sph::{Kernel, Kind, Particles};
 
 /// One neighbour j of particle i in pass A, within the kernel support.
@@ -106,6 +108,19 @@ pub struct ForceContext<'a> {
     pub cuts: &'a [bool],
     /// The current time step (0 before the first).
     pub dt: f64,
+    /// The joint contact with its shear history (`None` when off) and the fissures whose
+    /// normals its cut pairs use.
+    pub joints: Option<&'a JointContact>,
+    pub fissures: &'a [Fissure],
+}
+
+impl ForceContext<'_> {
+    /// Whether the joint contact takes pair q (a broken pair to a solid neighbour), in
+    /// place of `DamagedContact` and `Viscosity`.
+    #[inline(always)]
+    pub fn joint_pair(&self, q: &ForcePair) -> bool {
+        self.joints.is_some() && q.mode == PairMode::Contact && self.p.kind[q.j] == Kind::Solid
+    }
 }
 
 /// One stored pair (i, j), the k-th of the neighbour list, within the support.
@@ -114,11 +129,13 @@ pub struct ForcePair {
     pub j: usize,
     pub k: usize,
     pub mode: PairMode,
-    /// x_i − x_j, its squared length, W(r) and ∇_i W_ij.
+    /// x_i − x_j, its squared length, W(r), the gradient factor f (∇_i W_ij = f·x_ij)
+    /// and ∇_i W_ij.
     pub dx: f64,
     pub dy: f64,
     pub r2: f64,
     pub w: f64,
+    pub f: f64,
     pub gx: f64,
     pub gy: f64,
 }
@@ -136,7 +153,7 @@ impl PairTerm {
                 t[1] += si[1] + sj[1];
                 t[2] += si[2] + sj[2];
             }
-            (PairTerm::DamagedContact, PairMode::Contact) => {
+            (PairTerm::DamagedContact, PairMode::Contact) if !c.joint_pair(q) => {
                 let pc = fracture::contact_pressure(p.p[i], p.rho[i], p.p[j], p.rho[j]);
                 t[0] += pc;
                 t[1] += pc;
@@ -148,7 +165,7 @@ impl PairTerm {
                 t[1] += fw * (ri[1] + rj[1]);
                 t[2] += fw * (ri[2] + rj[2]);
             }
-            (PairTerm::Viscosity(v), _) => {
+            (PairTerm::Viscosity(v), _) if !c.joint_pair(q) => {
                 let (vx, vy) = walls::relative_velocity(p, c.slip, i, j);
                 let c_mean = 0.5 * (c.sound_speed[i] + c.sound_speed[j]);
                 let pi = v.pi(c.kernel.h, vx * q.dx + vy * q.dy, q.r2, c_mean, 0.5 * (p.rho[i] + p.rho[j]));
@@ -172,6 +189,13 @@ impl PairTerm {
             }
             (PairTerm::Hourglass(hg), PairMode::Full) if p.kind[j] == Kind::Solid => {
                 hg.pair_acceleration(p, &c.kernel, &c.inputs.deformation, i, j)
+            }
+            (PairTerm::JointContact(v), PairMode::Contact) if c.joint_pair(q) => {
+                let Some(jc) = c.joints else { return };
+                let rij = [q.dx, q.dy, q.r2.sqrt()];
+                let frame = jc.frame(c.fissures, p, q.k, i, j, rij, q.f);
+                let normal = JointContact::normal_term(p, v.as_ref(), c.kernel.h, c.sound_speed, &frame, (i, j), rij);
+                jc.acceleration(p, &frame, q.k, j, i, normal)
             }
             _ => return,
         };

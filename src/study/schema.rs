@@ -364,6 +364,10 @@ pub struct Fracture {
     /// Absent: the paper's local criterion.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nonlocal_length: Option<f64>,
+    /// Friction angle φ_r (degrees) of broken rock's contacts (physics::joint_contact);
+    /// default: the material's friction angle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_friction_angle: Option<f64>,
 }
 
 // ---------------------------------------------------------------------------------
