@@ -91,3 +91,10 @@ fn bad_override_names_the_set_argument() {
     assert_eq!(code, 2);
     assert!(err.contains("--set") && err.contains("material.poisson_ratio"), "{err}");
 }
+
+#[test]
+fn duplicate_key_is_named_with_its_line() {
+    let (code, err) = run_with(&GOOD.replace("  poisson_ratio: 0.3\n", "  poisson_ratio: 0.3\n  density: 2100.0\n"), &[]);
+    assert_eq!(code, 2);
+    assert!(err.contains("duplicate key material.density") && err.contains(":13"), "{err}");
+}

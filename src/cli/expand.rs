@@ -27,7 +27,8 @@ pub struct ExpandArgs {
 
 /// Prints one row per run: run_index, case_id, replicate, sample, seed, seed_u64
 /// and the design parameters, after validating every run exactly as `run` does.
-/// A summary line goes to stderr so that stdout stays machine-readable.
+/// A summary line follows the table, on its own line on stderr, so that stdout stays
+/// machine-readable.
 pub fn expand(args: ExpandArgs) -> anyhow::Result<ExitCode> {
     let Some((loaded, specs)) = super::load_and_expand(&args.study, &args.set) else {
         return Ok(ExitCode::from(2));
@@ -41,6 +42,7 @@ pub fn expand(args: ExpandArgs) -> anyhow::Result<ExitCode> {
     let cases = specs.iter().map(|s| s.case_id + 1).max().unwrap_or(0);
     let samples = specs.iter().filter_map(|s| s.sample).max().map_or(1, |s| s + 1);
     let replicates = specs.iter().map(|s| s.replicate + 1).max().unwrap_or(0);
+    emit(&table, args.format, args.output.as_deref(), &row::metadata(&loaded))?;
     let hash = study::design_hash(&loaded);
     eprintln!(
         "{}: {} runs = {cases} case(s) × {samples} sample(s) × {replicates} replicate(s){}; \
@@ -53,6 +55,5 @@ pub fn expand(args: ExpandArgs) -> anyhow::Result<ExitCode> {
         },
         crate::runner::plan::short(&hash)
     );
-    emit(&table, args.format, args.output.as_deref(), &row::metadata(&loaded))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -71,10 +71,17 @@ pub(crate) struct YamlError {
 /// An empty text gives `Value::Null`; more than one document is an error (a study is
 /// one document, and a second one would be silently ignored otherwise).
 pub(crate) fn parse_yaml(text: &str) -> Result<(Value, LineMap), YamlError> {
-    let docs = MarkedYaml::load_from_str(text).map_err(|e| YamlError {
-        line: e.marker().line(),
-        col: e.marker().col() + 1,
-        message: format!("YAML syntax error: {}", e.info()),
+    let docs = MarkedYaml::load_from_str(text).map_err(|e| {
+        let (line, col) = (e.marker().line(), e.marker().col() + 1);
+        // saphyr refuses a repeated key itself, with a message that does not say which.
+        let message = match e.info() {
+            "duplicated key in mapping" => match duplicate_key_path(text, line, col) {
+                Some(path) => format!("duplicate key {path}: a key may appear only once in a mapping"),
+                None => "duplicate key: a key may appear only once in a mapping".to_string(),
+            },
+            info => format!("YAML syntax error: {info}"),
+        };
+        YamlError { line, col, message }
     })?;
     let mut lines = LineMap::default();
     let value = match docs.as_slice() {
@@ -89,6 +96,57 @@ pub(crate) fn parse_yaml(text: &str) -> Result<(Value, LineMap), YamlError> {
         }
     };
     Ok((value, lines))
+}
+
+/// The key that starts at `line`:`col` (1-based) of `text`, with the keys of the
+/// block mappings that enclose it (found by indentation), e.g. `material.cohesion`.
+/// Only the key itself when it sits in a flow mapping (`{a: 1, a: 2}`) or a sequence.
+fn duplicate_key_path(text: &str, line: usize, col: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?;
+    let rest: String = here.chars().skip(col.checked_sub(1)?).collect();
+    let (key, _) = key_at_start(&rest)?;
+    let mut path = vec![key];
+    let mut indent = here.chars().take_while(|c| *c == ' ').count();
+    if indent + 1 == col {
+        for above in lines[..line - 1].iter().rev() {
+            if indent == 0 {
+                break;
+            }
+            let trimmed = above.trim_start_matches(' ');
+            let ind = above.len() - trimmed.len();
+            if trimmed.is_empty() || trimmed.starts_with('#') || ind >= indent {
+                continue;
+            }
+            // Only a `key:` line that opens a block mapping encloses the key.
+            match key_at_start(trimmed) {
+                Some((k, value)) if value.is_empty() || value.starts_with('#') => {
+                    path.push(k);
+                    indent = ind;
+                }
+                _ => break,
+            }
+        }
+    }
+    path.reverse();
+    Some(path.join("."))
+}
+
+/// A mapping key at the start of `s` (plain or quoted) and what follows its `:`,
+/// trimmed.
+fn key_at_start(s: &str) -> Option<(String, &str)> {
+    let (key, after) = match s.chars().next()? {
+        q @ ('"' | '\'') => {
+            let end = s[1..].find(q)? + 1;
+            (&s[1..end], s[end + 1..].trim_start())
+        }
+        _ => {
+            let end = s.find(':')?;
+            (s[..end].trim_end(), &s[end..])
+        }
+    };
+    let value = after.strip_prefix(':')?.trim_start();
+    (!key.is_empty() && !key.starts_with(['-', '{', '[', '#'])).then(|| (key.to_string(), value))
 }
 
 fn node_error(node: &MarkedYaml, message: String) -> YamlError {
@@ -188,13 +246,27 @@ mod tests {
     }
 
     #[test]
+    fn duplicate_keys_are_named_with_their_path() {
+        let text = "name: x\nmaterial:\n  model: elastic\n  # a comment\n\n  density: 1\n  nested:\n    k: 1\n  density: 2\n";
+        let e = parse_yaml(text).unwrap_err();
+        assert_eq!((e.line, e.message.as_str()), (9, "duplicate key material.density: a key may appear only once in a mapping"));
+        let e = parse_yaml("a:\n  b:\n    c: 1\n    \"c\": 2\n").unwrap_err();
+        assert!(e.message.starts_with("duplicate key a.b.c:"), "{e:?}");
+        let e = parse_yaml("gravity: 1\ngravity: 2\n").unwrap_err();
+        assert!(e.message.starts_with("duplicate key gravity:"), "{e:?}");
+        // A flow mapping: the key alone.
+        let e = parse_yaml("a: {x: 1, x: 2}\n").unwrap_err();
+        assert!(e.message.starts_with("duplicate key x:") || e.message.starts_with("duplicate key a.x:"), "{e:?}");
+    }
+
+    #[test]
     fn syntax_errors_and_duplicates_have_lines() {
         let e = parse_yaml("a: 1\nb: [1, 2\nc: 3\n").unwrap_err();
         assert!(e.message.starts_with("YAML syntax error"), "{e:?}");
         assert!(e.line >= 2, "{e:?}");
         let e = parse_yaml("a: 1\nb:\n  c: 1\n  c: 2\n").unwrap_err();
         assert_eq!(e.line, 4, "{e:?}");
-        assert!(e.message.contains("duplicated key"), "{e:?}");
+        assert!(e.message.starts_with("duplicate key b.c:"), "{e:?}");
         let e = parse_yaml("a: 1\n---\nb: 2\n").unwrap_err();
         assert!(e.message.contains("exactly one YAML document"), "{e:?}");
         let e = parse_yaml("a:\n  b: .inf\n").unwrap_err();
