@@ -1,10 +1,14 @@
 //! Analysis of a sweep's results: per-case summaries of `runs.parquet` (polars), and
 //! the text, CSV and JSON forms that `expand` and `summarize` print.
 
+pub mod charts;
 pub mod export;
 pub mod plots;
 pub mod run_pictures;
+pub mod stats;
 pub mod summary;
+pub mod sweep_convergence;
+pub mod sweep_data;
 pub mod sweep_pictures;
 
 pub use export::Format;

@@ -11,10 +11,10 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The font is compiled in and known to parse (the tests draw with it).
@@ -65,7 +65,7 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// Draws into a hidden temporary PNG beside `path`, then renames it over `path`, so a
 /// picture is never seen half-written (plotters picks the format from the extension,
 /// hence the `.png` ending of the temporary name).
-fn atomically(path: &Path, draw: impl FnOnce(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
+pub(crate) fn atomically(path: &Path, draw: impl FnOnce(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("picture.png");
     let tmp = path.with_file_name(format!(".{name}.{}.tmp.png", std::process::id()));
     let drawn = draw(&tmp);

@@ -1,7 +1,9 @@
 //! `iksph summarize DIR`: per-case SF statistics, probability of failure and
 //! reliability index of a sweep (see [`crate::analysis::summary`]).
 
-use crate::analysis::export::{Format, emit, from_polars};
+use crate::analysis::export::{Format, emit, from_polars, to_text};
+use crate::analysis::sweep_data::SweepRuns;
+use crate::output::table::{Column, Table};
 use crate::analysis::summary::{read_runs, summarize as summary};
 use crate::output::merge::{RUNS_DIR, RUNS_FILE, merge_dir};
 use crate::output::parquet_io::{read_parquet, read_parquet_metadata};
@@ -29,10 +31,19 @@ pub struct SummarizeArgs {
     /// Write to this file instead of stdout (needed for parquet).
     #[arg(long, short)]
     pub output: Option<PathBuf>,
-    /// Also draw the safety factor of every `ok` run against its case, with each case's
-    /// mean and the threshold, as a PNG.
-    #[arg(long, value_name = "FILE.png")]
-    pub plot: Option<PathBuf>,
+    /// Print every column of the summary table (by default the table shows the key
+    /// statistics and fits 100 columns; csv, json and parquet always hold them all).
+    #[arg(long)]
+    pub wide: bool,
+    /// Also draw the sweep's pictures (PNG): SF by case, SF histogram and CDF per case,
+    /// convergence with the number of runs, Spearman sensitivity, and the same for crack
+    /// counts when runs crack. Written into --plot-dir.
+    #[arg(long)]
+    pub plot: bool,
+    /// Where --plot writes its pictures (default: DIR/pictures, or `pictures` beside a
+    /// runs file).
+    #[arg(long, value_name = "DIR", requires = "plot")]
+    pub plot_dir: Option<PathBuf>,
 }
 
 /// The runs table of `path`, merging a folder that has parts but no runs.parquet,
@@ -72,18 +83,65 @@ fn runs_file(path: &Path) -> anyhow::Result<PathBuf> {
     Ok(file)
 }
 
-/// `case_id` and the design's grid and zip keys (constant within a case, so they
-/// only label it), from the study stored in the file's metadata.
-fn default_by(meta: &[(String, String)], columns: &[String]) -> Vec<String> {
-    let mut by = vec!["case_id".to_string()];
-    let design = get(meta, KEY_STUDY_YAML).and_then(|yaml| {
+/// The design of the study stored in the file's metadata.
+fn stored_design(meta: &[(String, String)]) -> Option<crate::study::Design> {
+    get(meta, KEY_STUDY_YAML).and_then(|yaml| {
         let sets = overrides_of(meta).unwrap_or_default();
         crate::study::load_study_str(yaml, "stored study", &sets).ok()?.study.design
-    });
-    if let Some(d) = design {
-        by.extend(d.grid.keys().chain(d.zip.keys()).filter(|k| columns.contains(k)).cloned());
+    })
+}
+
+/// The design's grid and zip keys (constant within a case, so they only label it) and
+/// its sampled keys, those that are columns of the table.
+fn design_keys(meta: &[(String, String)], columns: &[String]) -> (Vec<String>, Vec<String>) {
+    let Some(d) = stored_design(meta) else { return (Vec::new(), Vec::new()) };
+    let present = |k: &&String| columns.contains(k);
+    let case = d.grid.keys().chain(d.zip.keys()).filter(present).cloned().collect();
+    let sampled = d.sample.iter().flat_map(|s| s.params.keys()).filter(present).cloned().collect();
+    (case, sampled)
+}
+
+/// Columns of the default (narrow) table after the group keys, most important first;
+/// columns are dropped from the end of this list until the table fits.
+const NARROW: [&str; 12] =
+    ["n", "sf_mean", "sf_sd", "pf", "pf_low", "pf_high", "beta", "sf_q05", "sf_q95", "n_sf", "failed", "sf_median"];
+
+/// The width the default table must fit.
+const TERMINAL_COLUMNS: usize = 100;
+
+/// The key statistics of `full` (group keys first), within [`TERMINAL_COLUMNS`]: long
+/// key names are shortened to their last part (named in the returned notes) and
+/// statistics dropped from the end of [`NARROW`] until the text fits.
+fn narrow(full: &Table, by: &[String]) -> (Table, Vec<String>) {
+    let mut notes = Vec::new();
+    let short = |k: &str| -> String {
+        let parts: Vec<&str> = k.split('.').collect();
+        if k.len() <= 14 || parts.len() < 2 { k.to_string() } else { parts[parts.len() - 2..].join(".") }
+    };
+    let keys: Vec<Column> = full
+        .columns
+        .iter()
+        .filter(|c| by.contains(&c.name))
+        .map(|c| {
+            let name = short(&c.name);
+            if name != c.name {
+                notes.push(format!("{name} = {}", c.name));
+            }
+            Column { name, data: c.data.clone() }
+        })
+        .collect();
+    let mut stats: Vec<&str> = NARROW.iter().copied().filter(|n| full.column(n).is_some()).collect();
+    loop {
+        let columns = keys.iter().cloned().chain(
+            stats.iter().filter_map(|n| full.columns.iter().find(|c| c.name == *n)).cloned(),
+        );
+        let t = Table { columns: columns.collect() };
+        let width = to_text(&t).lines().map(|l| l.chars().count()).max().unwrap_or(0);
+        if width <= TERMINAL_COLUMNS || stats.len() <= 3 {
+            return (t, notes);
+        }
+        stats.pop();
     }
-    by
 }
 
 pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
@@ -94,13 +152,24 @@ pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
     let runs = read_runs(&file)?;
     let mut meta = read_parquet_metadata(&file).unwrap_or_default();
     let columns: Vec<String> = runs.get_column_names().iter().map(|s| s.to_string()).collect();
+    let (case_keys, sampled) = design_keys(&meta, &columns);
     let by = match args.by.is_empty() {
-        true => default_by(&meta, &columns),
+        true => std::iter::once("case_id".to_string()).chain(case_keys.iter().cloned()).collect(),
         false => args.by.clone(),
     };
-    if let Some(png) = &args.plot {
-        crate::analysis::sweep_pictures::safety_factors(png, &runs, args.threshold, &file.display().to_string())?;
-        eprintln!("wrote {}", png.display());
+    if args.plot {
+        let dir = match (&args.plot_dir, args.path.is_dir()) {
+            (Some(d), _) => d.clone(),
+            (None, true) => args.path.join("pictures"),
+            (None, false) => file.parent().unwrap_or(Path::new(".")).join("pictures"),
+        };
+        let data = SweepRuns::from_frame(&runs, &case_keys, &sampled)?;
+        let source = args.path.display().to_string();
+        let (written, notes) = crate::analysis::sweep_pictures::write_all(&dir, &data, args.threshold, &source)?;
+        eprintln!("wrote {} pictures into {}", written.len(), dir.display());
+        for n in notes {
+            eprintln!("note: {n}");
+        }
     }
     let df = summary(runs, &by, args.threshold)?;
     let table = from_polars(&df)?;
@@ -108,6 +177,20 @@ pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
     meta.push(("iksph.summary.threshold".into(), args.threshold.to_string()));
     meta.push(("iksph.summary.by".into(), serde_json::to_string(&by)?));
     meta.push(("iksph.summary.of".into(), file.display().to_string()));
+    if args.format == Format::Table && !args.wide {
+        let (shown, notes) = narrow(&table, &by);
+        emit(&shown, args.format, args.output.as_deref(), &meta)?;
+        let mut hint = format!(
+            "{} of {} columns shown; --wide for all, --format csv|json|parquet for files",
+            shown.columns.len(),
+            table.columns.len()
+        );
+        if !notes.is_empty() {
+            hint += &format!(" ({})", notes.join(", "));
+        }
+        eprintln!("{hint}");
+        return Ok(ExitCode::SUCCESS);
+    }
     emit(&table, args.format, args.output.as_deref(), &meta)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,6 +1,6 @@
 //! Randomness of iksph: named deterministic streams, the paper's LCG (Eq. 10, 11),
-//! distribution sampling, Weibull heterogeneity (Eq. 14) and random fissures (RFGM,
-//! Sec. 2.5, Eq. 10–12).
+//! distribution sampling, Weibull heterogeneity (Eq. 14) with an optional correlation
+//! length (Gaussian random fields), and random fissures (RFGM, Sec. 2.5, Eq. 10–12).
 //!
 //! Everything here is a pure function of the run seed (and, for fields, the particle
 //! order): no global state, no `thread_rng`, no `StdRng`. Each consumer draws from its
@@ -13,6 +13,7 @@
 
 pub mod dist;
 pub mod fissures;
+pub mod gaussian_field;
 pub mod lcg;
 pub mod streams;
 pub mod weibull;
@@ -21,4 +22,4 @@ pub use dist::{UniformSource, sample, sample_positive};
 pub use fissures::{Fissure, generate, mark, segment_crosses};
 pub use lcg::{Minstd, box_muller};
 pub use streams::{Stream, derive_seed, rng_for};
-pub use weibull::{gamma, heterogeneous_fields, ln_gamma, weibull_field, weibull_scale};
+pub use weibull::{Positions, gamma, heterogeneous_fields, ln_gamma, weibull_field, weibull_scale};

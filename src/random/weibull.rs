@@ -9,13 +9,27 @@
 //! the material value as x0 (the paper's symbol), `mean` takes it as the mean, so
 //! x0 = value/Γ(1 + 1/m).
 //!
+//! **Correlation length** (`heterogeneity.correlation_length` ℓ, not in the paper):
+//! absent or 0, every particle draws independently (the paper's model), so the field's
+//! correlation length is the particle spacing and refining the spacing changes the
+//! rock mass (finer means more, smaller weak spots). With ℓ > 0 each property is a
+//! stationary standard Gaussian field Z with correlation exp(−2τ/ℓ)
+//! ([`super::gaussian_field`]) mapped to the same Weibull marginal through the normal
+//! CDF: x = x0·(−ln(1 − Φ(Z)))^(1/m), i.e. inversion with the uniform Φ(Z), so each
+//! particle's value is exactly Weibull(m, x0) and its statistics do not depend on the
+//! spacing. ℓ is the Gaussian field's correlation length; the Weibull values' own
+//! (Pearson) correlation is slightly lower (for m = 10, 0.363 instead of e⁻¹ = 0.368 at
+//! τ = ℓ/2), the usual price of a translation field.
+//!
 //! Determinism: each property's field comes from its own ChaCha sub-stream
-//! (`Stream::Heterogeneity(property)`), and particle i gets the i-th draw of that stream.
-//! Fields are generated sequentially in particle-index order, so they depend only on the
-//! seed and the particle order, never on the thread count; listing another property
-//! does not change this one's field.
+//! (`Stream::Heterogeneity(property)`). Per particle, particle i gets the i-th draw of
+//! that stream; with ℓ > 0 the grid field takes the stream's normals in node order.
+//! Fields are generated sequentially, so they depend only on the seed and the particles
+//! (their order, per particle; their positions, with ℓ > 0), never on the thread
+//! count; listing another property does not change this one's field.
 
 use super::dist::UniformSource;
+use super::gaussian_field::{PointField, exponential_of_normal};
 use super::streams::{Stream, rng_for};
 use crate::study::schema::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
 use std::collections::BTreeMap;
@@ -80,22 +94,38 @@ pub fn weibull_field(n: usize, value: f64, m: f64, mean_is: WeibullMeanIs, rng: 
     (0..n).map(|_| x0 * unit_draw(m, rng)).collect()
 }
 
+/// Where the particles are, for a field with a correlation length: their positions
+/// (in the order of the base values) and the lattice spacing they sit on.
+#[derive(Debug, Clone, Copy)]
+pub struct Positions<'a> {
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    pub spacing: f64,
+}
+
 /// Per-particle heterogeneous fields for every property listed in `spec`.
 ///
 /// `base[p]` holds property p's per-particle material value (the Weibull x0 or mean
 /// of each particle, per `spec.mean_is`); every listed property must be present, all
-/// arrays must have the same length, and values must be finite and ≥ 0. Particle i of
-/// property p gets `weibull_scale(base[p][i])·(−ln u_i)^(1/m)` with u_i the i-th
-/// uniform of `Stream::Heterogeneity(p)` under `seed`. With a constant base this equals
-/// [`weibull_field`] on that stream.
+/// arrays must have the same length, and values must be finite and ≥ 0. Without a
+/// correlation length, particle i of property p gets
+/// `weibull_scale(base[p][i])·(−ln u_i)^(1/m)` with u_i the i-th uniform of
+/// `Stream::Heterogeneity(p)` under `seed` (with a constant base this equals
+/// [`weibull_field`] on that stream). With ℓ > 0, u_i = 1 − Φ(Z_i) instead, Z the
+/// correlated Gaussian field at `positions` (required then) drawn from that stream.
 pub fn heterogeneous_fields(
     spec: &Heterogeneity,
     base: &BTreeMap<HeterogeneousProperty, Vec<f64>>,
+    positions: Option<Positions>,
     seed: u64,
 ) -> Result<BTreeMap<HeterogeneousProperty, Vec<f64>>, String> {
     let m = spec.weibull_m;
     if !(m.is_finite() && m > 0.0) {
         return Err(format!("heterogeneity: weibull_m = {m} must be finite and > 0"));
+    }
+    let ell = spec.correlation_length.unwrap_or(0.0);
+    if !(ell.is_finite() && ell >= 0.0) {
+        return Err(format!("heterogeneity: correlation_length = {ell} must be finite and ≥ 0"));
     }
     let mut out = BTreeMap::new();
     let mut n_particles: Option<usize> = None;
@@ -111,9 +141,26 @@ pub fn heterogeneous_fields(
         if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
             return Err(format!("heterogeneity: {p:?} base value {v} must be finite and ≥ 0"));
         }
+    }
+    let n = n_particles.unwrap_or(0);
+    let field = match (ell > 0.0 && n > 0, positions) {
+        (false, _) => None,
+        (true, None) => return Err("heterogeneity: a correlation length needs the particle positions".into()),
+        (true, Some(pos)) => {
+            if pos.x.len() != n || pos.y.len() != n {
+                return Err(format!("heterogeneity: {n} values but {} positions", pos.x.len()));
+            }
+            Some(PointField::new(pos.x, pos.y, pos.spacing, ell).map_err(|e| format!("heterogeneity: {e}"))?)
+        }
+    };
+    for &p in &spec.properties {
+        let values = &base[&p];
         let mut rng = rng_for(seed, Stream::Heterogeneity(p));
-        let field: Vec<f64> =
-            values.iter().map(|&v| weibull_scale(v, m, spec.mean_is) * unit_draw(m, &mut rng)).collect();
+        let unit: Vec<f64> = match &field {
+            None => values.iter().map(|_| unit_draw(m, &mut rng)).collect(),
+            Some(f) => f.sample(&mut rng).into_iter().map(|z| exponential_of_normal(z).powf(1.0 / m)).collect(),
+        };
+        let field: Vec<f64> = values.iter().zip(unit).map(|(&v, u)| weibull_scale(v, m, spec.mean_is) * u).collect();
         if out.insert(p, field).is_some() {
             return Err(format!("heterogeneity: {p:?} listed twice"));
         }
@@ -202,7 +249,7 @@ mod tests {
     }
 
     fn spec(properties: Vec<HeterogeneousProperty>) -> Heterogeneity {
-        Heterogeneity { weibull_m: 10.0, properties, mean_is: WeibullMeanIs::Mean }
+        Heterogeneity { weibull_m: 10.0, properties, mean_is: WeibullMeanIs::Mean, correlation_length: None }
     }
 
     fn base(n: usize) -> BTreeMap<HeterogeneousProperty, Vec<f64>> {
@@ -219,9 +266,9 @@ mod tests {
     fn same_seed_same_field_different_seed_different() {
         use HeterogeneousProperty::*;
         let s = spec(vec![YoungsModulus, Cohesion]);
-        let a = heterogeneous_fields(&s, &base(5000), 1).unwrap();
-        let b = heterogeneous_fields(&s, &base(5000), 1).unwrap();
-        let c = heterogeneous_fields(&s, &base(5000), 2).unwrap();
+        let a = heterogeneous_fields(&s, &base(5000), None, 1).unwrap();
+        let b = heterogeneous_fields(&s, &base(5000), None, 1).unwrap();
+        let c = heterogeneous_fields(&s, &base(5000), None, 2).unwrap();
         assert_eq!(a, b);
         assert_ne!(a[&YoungsModulus], c[&YoungsModulus]);
         assert_ne!(a[&Cohesion], c[&Cohesion]);
@@ -234,9 +281,9 @@ mod tests {
     #[test]
     fn adding_or_reordering_properties_does_not_shift_others() {
         use HeterogeneousProperty::*;
-        let one = heterogeneous_fields(&spec(vec![Cohesion]), &base(1000), 9).unwrap();
+        let one = heterogeneous_fields(&spec(vec![Cohesion]), &base(1000), None, 9).unwrap();
         let all = spec(vec![FrictionAngle, TensileStrength, Cohesion, YoungsModulus]);
-        let four = heterogeneous_fields(&all, &base(1000), 9).unwrap();
+        let four = heterogeneous_fields(&all, &base(1000), None, 9).unwrap();
         assert_eq!(one[&Cohesion], four[&Cohesion]);
         assert_eq!(four.len(), 4);
         // A constant base reproduces weibull_field on the property's stream.
@@ -250,8 +297,8 @@ mod tests {
         use HeterogeneousProperty::*;
         let mut b = base(4);
         b.insert(Cohesion, vec![1.0, 2.0, 0.0, 4.0]);
-        let f = heterogeneous_fields(&spec(vec![Cohesion]), &b, 3).unwrap();
-        let unit = heterogeneous_fields(&spec(vec![Cohesion]), &base(4), 3).unwrap();
+        let f = heterogeneous_fields(&spec(vec![Cohesion]), &b, None, 3).unwrap();
+        let unit = heterogeneous_fields(&spec(vec![Cohesion]), &base(4), None, 3).unwrap();
         for (i, bi) in [1.0, 2.0, 0.0, 4.0].iter().enumerate() {
             let expected = unit[&Cohesion][i] / 2.5e6 * bi;
             assert!((f[&Cohesion][i] - expected).abs() <= 1e-12 * expected.abs());
@@ -262,18 +309,18 @@ mod tests {
     fn invalid_specs_are_errors() {
         use HeterogeneousProperty::*;
         let b = base(10);
-        assert!(heterogeneous_fields(&spec(vec![Cohesion, Cohesion]), &b, 1).is_err());
+        assert!(heterogeneous_fields(&spec(vec![Cohesion, Cohesion]), &b, None, 1).is_err());
         let mut bad_m = spec(vec![Cohesion]);
         bad_m.weibull_m = 0.0;
-        assert!(heterogeneous_fields(&bad_m, &b, 1).is_err());
+        assert!(heterogeneous_fields(&bad_m, &b, None, 1).is_err());
         let mut missing = b.clone();
         missing.remove(&Cohesion);
-        assert!(heterogeneous_fields(&spec(vec![Cohesion]), &missing, 1).is_err());
+        assert!(heterogeneous_fields(&spec(vec![Cohesion]), &missing, None, 1).is_err());
         let mut short = b.clone();
         short.insert(Cohesion, vec![1.0; 3]);
-        assert!(heterogeneous_fields(&spec(vec![YoungsModulus, Cohesion]), &short, 1).is_err());
+        assert!(heterogeneous_fields(&spec(vec![YoungsModulus, Cohesion]), &short, None, 1).is_err());
         let mut negative = b;
         negative.insert(Cohesion, vec![-1.0; 10]);
-        assert!(heterogeneous_fields(&spec(vec![Cohesion]), &negative, 1).is_err());
+        assert!(heterogeneous_fields(&spec(vec![Cohesion]), &negative, None, 1).is_err());
     }
 }

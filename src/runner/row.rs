@@ -12,6 +12,8 @@
 //! | `error` | string: why the status is not `ok` | status `ok` |
 //! | `sf`, `sf_low`, `sf_high` | f64 | no stability analysis, or no value |
 //! | `cracks_tensile`, `cracks_shear`, `cracks_total`, `fissure_particles`, `n_particles`, `steps` | i64 | the run errored |
+//! | `fissure_count` | i64: the run's pre-existing fissures | the run errored |
+//! | `fissure_length_mean` (m), `fissure_dip_mean` (°) | f64: their mean length and dip | no fissures, or the run errored |
 //! | `wall_seconds` | f64 | never (nullable for uniformity) |
 //! | one per design key, e.g. `fissures.length.normal.mean` | f64 if every value is a number, else string | never |
 //!
@@ -150,6 +152,7 @@ pub fn record(
     outcome: Result<&RunResult, &Failure>,
     wall_seconds: f64,
 ) -> Result<RunRecord> {
+    let fissures = outcome.ok().map(|r| fissure_stats(&r.solver.model.fissures));
     let (status, message, summary, history) = match outcome {
         Ok(r) => {
             let summary = r.summary(&spec.study);
@@ -182,11 +185,22 @@ pub fn record(
     for k in ["cracks_tensile", "cracks_shear", "cracks_total", "fissure_particles", "n_particles", "steps"] {
         row.add(k, i(k))?;
     }
+    row.add("fissure_count", ColumnData::OptI64(vec![fissures.map(|f| f.0)]))?;
+    row.add("fissure_length_mean", ColumnData::OptF64(vec![fissures.and_then(|f| f.1)]))?;
+    row.add("fissure_dip_mean", ColumnData::OptF64(vec![fissures.and_then(|f| f.2)]))?;
     row.add("wall_seconds", ColumnData::OptF64(vec![Some(wall_seconds)]))?;
     for (name, data) in params(schema, &[spec]) {
         row.add(name, data)?;
     }
     Ok(RunRecord { run_index: spec.run_index, status, message, sf, row, history })
+}
+
+/// Count, mean length and mean dip of a run's fissures (the inputs a sensitivity
+/// analysis correlates the SF with); the means are `None` without fissures.
+fn fissure_stats(f: &[crate::random::Fissure]) -> (i64, Option<f64>, Option<f64>) {
+    let n = f.len();
+    let mean = |g: fn(&crate::random::Fissure) -> f64| (n > 0).then(|| f.iter().map(g).sum::<f64>() / n as f64);
+    (n as i64, mean(|x| x.length), mean(|x| x.dip))
 }
 
 /// A history table with a leading `run_index` column, so merged histories can be

@@ -1,7 +1,7 @@
 //! Elastic constants from the study's (E, ν): K = E/(3(1−2ν)), G = E/(2(1+ν)).
 
 use crate::random::fissures::{Fissure, mark};
-use crate::random::weibull::heterogeneous_fields;
+use crate::random::weibull::{Positions, heterogeneous_fields};
 use crate::sph::{Kind, Particles, State};
 use crate::study::schema::Material;
 use crate::study::schema::{Heterogeneity, HeterogeneousProperty};
@@ -55,9 +55,20 @@ pub fn assign_strength(p: &mut Particles, m: &Material) {
 }
 
 /// Eq. 14: each listed property of each solid particle drawn from its Weibull
-/// distribution (random::weibull), in particle order, from the run seed's sub-streams.
-pub fn apply_heterogeneity(p: &mut Particles, spec: &Heterogeneity, m: &Material, seed: u64) -> anyhow::Result<()> {
+/// distribution (random::weibull), in particle order, from the run seed's sub-streams;
+/// with a correlation length, as a Weibull field over the solids' positions on their
+/// lattice of spacing `dx`.
+pub fn apply_heterogeneity(
+    p: &mut Particles,
+    spec: &Heterogeneity,
+    m: &Material,
+    dx: f64,
+    seed: u64,
+) -> anyhow::Result<()> {
     let solids: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
+    let xs: Vec<f64> = solids.iter().map(|&i| p.x[i]).collect();
+    let ys: Vec<f64> = solids.iter().map(|&i| p.y[i]).collect();
+    let positions = Positions { x: &xs, y: &ys, spacing: dx };
     let mut base = BTreeMap::new();
     for &prop in &spec.properties {
         let value = match prop {
@@ -68,7 +79,7 @@ pub fn apply_heterogeneity(p: &mut Particles, spec: &Heterogeneity, m: &Material
         };
         base.insert(prop, vec![value; solids.len()]);
     }
-    let fields = heterogeneous_fields(spec, &base, seed).map_err(|e| anyhow::anyhow!("heterogeneity: {e}"))?;
+    let fields = heterogeneous_fields(spec, &base, Some(positions), seed).map_err(|e| anyhow::anyhow!("heterogeneity: {e}"))?;
     for (prop, values) in fields {
         for (k, &i) in solids.iter().enumerate() {
             let v = values[k];

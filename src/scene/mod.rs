@@ -80,7 +80,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
     }
     material::assign_strength(&mut particles, &study.material);
     if let Some(het) = &study.heterogeneity {
-        material::apply_heterogeneity(&mut particles, het, &study.material, seed)?;
+        material::apply_heterogeneity(&mut particles, het, &study.material, dx, seed)?;
     }
     let fissures = match &study.fissures {
         Some(spec) => {

@@ -391,6 +391,10 @@ pub struct Heterogeneity {
     pub properties: Vec<HeterogeneousProperty>,
     /// Whether the material's value is the Weibull scale x0 or its mean.
     pub mean_is: WeibullMeanIs,
+    /// Correlation length ℓ (m) of the field; absent or 0: one independent draw per
+    /// particle (the paper's model). See `random::gaussian_field`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation_length: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]

@@ -91,6 +91,9 @@ pub(crate) fn check_material(c: &mut Checker, m: &Material) {
 
 pub(crate) fn check_heterogeneity(c: &mut Checker, h: &Heterogeneity, m: &Material) {
     c.range("heterogeneity.weibull_m", h.weibull_m, B::Open(0.0), B::Free, "m", "");
+    if let Some(ell) = h.correlation_length {
+        c.range("heterogeneity.correlation_length", ell, B::Closed(0.0), B::Free, "ℓ", "m");
+    }
     if h.properties.is_empty() {
         c.fail(
             "heterogeneity.properties",
