@@ -94,7 +94,8 @@ fn bad_override_names_the_set_argument() {
 
 #[test]
 fn duplicate_key_is_named_with_its_line() {
-    let (code, err) = run_with(&GOOD.replace("  poisson_ratio: 0.3\n", "  poisson_ratio: 0.3\n  density: 2100.0\n"), &[]);
+    let (code, err) =
+        run_with(&GOOD.replace("  poisson_ratio: 0.3\n", "  poisson_ratio: 0.3\n  density: 2100.0\n"), &[]);
     assert_eq!(code, 2);
     assert!(err.contains("duplicate key material.density") && err.contains(":13"), "{err}");
 }

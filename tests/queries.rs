@@ -10,7 +10,8 @@ use polars::prelude::*;
 /// Two cases. Case 0: ok 1.5, ok 0.8, unstable at the start factor 1.0 (sf null),
 /// no_failure at 8, diverged. Case 1: two unstable at 1.0, ok 2.0.
 fn runs_table() -> Table {
-    let status = ["ok", "ok", "unstable_at_start", "no_failure", "diverged", "unstable_at_start", "unstable_at_start", "ok"];
+    let status =
+        ["ok", "ok", "unstable_at_start", "no_failure", "diverged", "unstable_at_start", "unstable_at_start", "ok"];
     let n = status.len();
     let sf = vec![Some(1.5), Some(0.8), None, Some(8.0), None, None, None, Some(2.0)];
     let sf_high = vec![Some(1.6), Some(0.9), Some(1.0), None, None, Some(1.0), Some(1.0), Some(2.1)];
@@ -61,7 +62,9 @@ fn the_readme_polars_query_counts_failures_as_summarize_does() {
     let u = |df: &DataFrame, c: &str| -> Vec<u64> {
         df.column(c).unwrap().cast(&DataType::UInt64).unwrap().u64().unwrap().iter().map(|x| x.unwrap()).collect()
     };
-    let f = |df: &DataFrame, c: &str| -> Vec<f64> { df.column(c).unwrap().f64().unwrap().iter().map(|x| x.unwrap()).collect() };
+    let f = |df: &DataFrame, c: &str| -> Vec<f64> {
+        df.column(c).unwrap().f64().unwrap().iter().map(|x| x.unwrap()).collect()
+    };
     assert_eq!(u(&query, "n_answered"), vec![4, 3]);
     assert_eq!(u(&query, "n_below"), vec![2, 2]);
     assert_eq!(u(&query, "n_answered"), u(&summary, "n_answered"));

@@ -65,7 +65,9 @@ pub fn picture(
         let root = BitMapBackend::new(tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let body = root.titled(title, (FONT, 19)).map_err(err)?;
-        let (plot, side) = if legend.is_empty() { (body.clone(), None) } else {
+        let (plot, side) = if legend.is_empty() {
+            (body.clone(), None)
+        } else {
             let (p, s) = body.split_horizontally(size.0.saturating_sub(LEGEND_WIDTH));
             (p, Some(s))
         };
@@ -101,9 +103,9 @@ fn draw_mark_px(area: &Area, at: (i32, i32), mark: Mark, color: RGBColor) -> any
             area.draw(&Rectangle::new([(x - 5, y - 2), (x + 5, y + 2)], BLACK.filled()))
         }
         Mark::Line => area.draw(&PathElement::new(vec![(x - 12, y), (x + 12, y)], color.stroke_width(2))),
-        Mark::Dashed => area.draw(&PathElement::new(vec![(x - 12, y), (x - 3, y)], color.stroke_width(2))).and_then(
-            |()| area.draw(&PathElement::new(vec![(x + 3, y), (x + 12, y)], color.stroke_width(2))),
-        ),
+        Mark::Dashed => area
+            .draw(&PathElement::new(vec![(x - 12, y), (x - 3, y)], color.stroke_width(2)))
+            .and_then(|()| area.draw(&PathElement::new(vec![(x + 3, y), (x + 12, y)], color.stroke_width(2)))),
         Mark::Box => area.draw(&Rectangle::new([(x - 10, y - 6), (x + 10, y + 6)], color.mix(0.6).filled())),
     }
     .map_err(err)
@@ -116,9 +118,7 @@ pub fn marks(chart: &mut Chart, points: &[(f64, f64)], mark: Mark, color: RGBCol
         Mark::Dot => chart.draw_series(p.map(|c| Circle::new(c, 4, color.mix(0.8).filled()))).map(|_| ()),
         Mark::Up => chart.draw_series(p.map(|c| TriangleMarker::new(c, 6, color.filled()))).map(|_| ()),
         Mark::Down => chart
-            .draw_series(
-                p.map(|c| EmptyElement::at(c) + Polygon::new(vec![(-6, -5), (6, -5), (0, 6)], color.filled())),
-            )
+            .draw_series(p.map(|c| EmptyElement::at(c) + Polygon::new(vec![(-6, -5), (6, -5), (0, 6)], color.filled())))
             .map(|_| ()),
         Mark::Cross => chart.draw_series(p.map(|c| Cross::new(c, 5, color.stroke_width(2)))).map(|_| ()),
         Mark::Mean => chart
@@ -126,9 +126,11 @@ pub fn marks(chart: &mut Chart, points: &[(f64, f64)], mark: Mark, color: RGBCol
             .map(|_| ()),
         Mark::Line => chart.draw_series(LineSeries::new(p, color.stroke_width(2))).map(|_| ()),
         Mark::Dashed => chart
-            .draw_series(std::iter::once(DashedPathElement::new(p, 8, 5, color.stroke_width(2))))
+            .draw_series(std::iter::once(plotters::element::DashedPathElement::new(p, 8, 5, color.stroke_width(2))))
             .map(|_| ()),
-        Mark::Box => chart.draw_series(std::iter::once(Polygon::new(points.to_vec(), color.mix(0.15).filled()))).map(|_| ()),
+        Mark::Box => {
+            chart.draw_series(std::iter::once(Polygon::new(points.to_vec(), color.mix(0.15).filled()))).map(|_| ())
+        }
     }
     .map_err(err)
 }
@@ -215,11 +217,18 @@ pub fn bars(area: &Area, bars: &[Bar], x_desc: &str) -> anyhow::Result<()> {
     for (k, b) in bars.iter().enumerate() {
         let color = if b.value >= 0.0 { RGBColor(31, 119, 180) } else { RGBColor(214, 39, 40) };
         chart
-            .draw_series(std::iter::once(Rectangle::new([(0.0, y(k) - 0.3), (b.value, y(k) + 0.3)], color.mix(0.75).filled())))
+            .draw_series(std::iter::once(Rectangle::new(
+                [(0.0, y(k) - 0.3), (b.value, y(k) + 0.3)],
+                color.mix(0.75).filled(),
+            )))
             .map_err(err)?;
         if let Some((lo, hi)) = b.interval {
             let s = BLACK.stroke_width(1);
-            let l = [vec![(lo, y(k)), (hi, y(k))], vec![(lo, y(k) - 0.12), (lo, y(k) + 0.12)], vec![(hi, y(k) - 0.12), (hi, y(k) + 0.12)]];
+            let l = [
+                vec![(lo, y(k)), (hi, y(k))],
+                vec![(lo, y(k) - 0.12), (lo, y(k) + 0.12)],
+                vec![(hi, y(k) - 0.12), (hi, y(k) + 0.12)],
+            ];
             chart.draw_series(l.into_iter().map(|l| PathElement::new(l, s))).map_err(err)?;
         }
         let (anchor, at) = match b.value >= 0.0 {
@@ -227,9 +236,13 @@ pub fn bars(area: &Area, bars: &[Bar], x_desc: &str) -> anyhow::Result<()> {
             false => (HPos::Right, b.interval.map_or(b.value, |i| i.0).min(b.value) - 0.03),
         };
         let style = TextStyle::from((FONT, 13)).pos(Pos::new(anchor, VPos::Center));
-        chart.draw_series(std::iter::once(Text::new(format!("{:+.2}", b.value), (at.clamp(-0.99, 0.99), y(k)), style))).map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Text::new(format!("{:+.2}", b.value), (at.clamp(-0.99, 0.99), y(k)), style)))
+            .map_err(err)?;
     }
-    chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, -0.6), (0.0, n - 0.4)], BLACK.stroke_width(1)))).map_err(err)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(vec![(0.0, -0.6), (0.0, n - 0.4)], BLACK.stroke_width(1))))
+        .map_err(err)?;
     let (ox, oy) = area.get_base_pixel();
     let style = TextStyle::from((FONT, 14)).pos(Pos::new(HPos::Right, VPos::Center));
     for (k, b) in bars.iter().enumerate() {

@@ -21,7 +21,12 @@ fn cut(s: &str, n: usize) -> String {
 }
 
 /// One panel: a line and its interval band per case.
-fn running_panel(area: &Area, series: &[Vec<Running>], y_desc: &str, y_range: Option<(f64, f64)>) -> anyhow::Result<()> {
+fn running_panel(
+    area: &Area,
+    series: &[Vec<Running>],
+    y_desc: &str,
+    y_range: Option<(f64, f64)>,
+) -> anyhow::Result<()> {
     let n_max = series.iter().flat_map(|s| s.iter().map(|r| r.k)).max().unwrap_or(1) as f64;
     let (y0, y1) = y_range.unwrap_or_else(|| {
         padded(series.iter().flat_map(|s| s.iter().flat_map(|r| r.interval.map_or([r.value, r.value], |i| [i.0, i.1]))))
@@ -60,11 +65,8 @@ fn running_panel(area: &Area, series: &[Vec<Running>], y_desc: &str, y_range: Op
 
 /// Running mean of the quantity (ok runs) and, for the SF, running P(failure), per case.
 pub fn convergence(path: &Path, data: &SweepRuns, q: Quantity) -> anyhow::Result<()> {
-    let means: Vec<Vec<Running>> = data
-        .cases
-        .iter()
-        .map(|c| running_mean(&data.of(c).map(|r| q.ok_value(r)).collect::<Vec<_>>()))
-        .collect();
+    let means: Vec<Vec<Running>> =
+        data.cases.iter().map(|c| running_mean(&data.of(c).map(|r| q.ok_value(r)).collect::<Vec<_>>())).collect();
     let pf: Option<Vec<Vec<Running>>> = q.threshold().map(|t| {
         data.cases.iter().map(|c| running_proportion(&data.of(c).map(|r| r.below(t)).collect::<Vec<_>>())).collect()
     });

@@ -10,7 +10,7 @@
 //! * `<q>_sensitivity.png` ([`super::sweep_convergence`]): Spearman rank correlation
 //!   with every numeric input.
 
-use super::charts::{self, Area, LegendEntry, Mark, entry, marks, padded, picture, whisker};
+use super::charts::{self, LegendEntry, Mark, entry, marks, padded, picture, whisker};
 use super::plots::{FONT, PALETTE};
 use super::stats::{histogram, mean_ci};
 use super::summary::{Z95, wilson};
@@ -102,9 +102,18 @@ fn status_label(status: &str, q: Quantity) -> String {
 /// The unit of a design key, from its last words (for axis labels).
 pub fn unit_of(key: &str) -> &'static str {
     let has = |w: &str| key.split('.').any(|p| p == w);
-    if has("dip") || has("angle") || key.ends_with("_angle") {
+    if key == "fissure_length_mean" {
+        "m"
+    } else if key == "fissure_dip_mean" || has("dip") || has("angle") || key.ends_with("_angle") {
         "°"
-    } else if has("length") || has("spacing") || has("height") || has("crest") || has("toe") || has("base") || key.ends_with("correlation_length") {
+    } else if has("length")
+        || has("spacing")
+        || has("height")
+        || has("crest")
+        || has("toe")
+        || has("base")
+        || key.ends_with("correlation_length")
+    {
         "m"
     } else if key.ends_with("cohesion") || key.ends_with("tensile_strength") || key.ends_with("youngs_modulus") {
         "Pa"
@@ -167,7 +176,8 @@ pub fn by_case(path: &Path, data: &SweepRuns, q: Quantity, source: &str) -> anyh
         Some(_) => padded(xs.iter().copied().chain([xs[0] - 0.5 * gap, xs[xs.len() - 1] + 0.5 * gap])),
         None => (-0.6, xs.len() as f64 - 0.4),
     };
-    let mut legend: Vec<LegendEntry> = groups.iter().map(|g| entry(format!("{} ({})", g.0, g.3.len()), g.1, g.2)).collect();
+    let mut legend: Vec<LegendEntry> =
+        groups.iter().map(|g| entry(format!("{} ({})", g.0, g.3.len()), g.1, g.2)).collect();
     if groups.iter().any(|g| g.3.iter().any(|p| p.1.is_none())) {
         legend.push(entry("(runs without a value: at the bottom)", Mark::Cross, PALETTE[5]));
     }
@@ -175,7 +185,8 @@ pub fn by_case(path: &Path, data: &SweepRuns, q: Quantity, source: &str) -> anyh
     if let Some(t) = q.threshold() {
         legend.push(entry(format!("threshold {t}"), Mark::Dashed, PALETTE[5]));
     }
-    let names: Vec<String> = data.cases.iter().map(|c| c.values.iter().map(|v| v.1.clone()).collect::<Vec<_>>().join(", ")).collect();
+    let names: Vec<String> =
+        data.cases.iter().map(|c| c.values.iter().map(|v| v.1.clone()).collect::<Vec<_>>().join(", ")).collect();
     let x_desc = match &data.x_key {
         Some(k) => with_unit(k),
         None if data.cases.iter().all(|c| c.values.is_empty()) => "case".to_string(),
@@ -201,7 +212,11 @@ pub fn by_case(path: &Path, data: &SweepRuns, q: Quantity, source: &str) -> anyh
             .draw()
             .map_err(charts::err)?;
         if categorical {
-            let names = if names.iter().all(|n| n.is_empty()) { data.cases.iter().map(|c| c.label()).collect() } else { names.clone() };
+            let names = if names.iter().all(|n| n.is_empty()) {
+                data.cases.iter().map(|c| c.label()).collect()
+            } else {
+                names.clone()
+            };
             charts::category_labels(area, &chart, &names, y0, 24)?;
         }
         if let Some(t) = q.threshold() {
@@ -214,9 +229,9 @@ pub fn by_case(path: &Path, data: &SweepRuns, q: Quantity, source: &str) -> anyh
         }
         for &(x, m, ci) in &means {
             if let Some(ci) = ci {
-                whisker(&mut chart, x + 0.22 * gap, ci, 0.04 * gap)?;
+                whisker(&mut chart, x + 0.12 * gap, ci, 0.03 * gap)?;
             }
-            marks(&mut chart, &[(x + 0.22 * gap, m)], Mark::Mean, BLACK)?;
+            marks(&mut chart, &[(x + 0.12 * gap, m)], Mark::Mean, BLACK)?;
         }
         Ok(())
     })
@@ -281,7 +296,8 @@ pub fn distribution(path: &Path, data: &SweepRuns, case: &Case, q: Quantity) -> 
         legend.push(entry(format!("threshold {t}"), Mark::Dashed, PALETTE[5]));
     }
     let bins = histogram(&v.ok);
-    let (x0, x1) = padded(v.cdf.iter().map(|c| c.0).chain(bins.iter().flat_map(|b| [b.0, b.0 + b.1])).chain(q.threshold()));
+    let (x0, x1) =
+        padded(v.cdf.iter().map(|c| c.0).chain(bins.iter().flat_map(|b| [b.0, b.0 + b.1])).chain(q.threshold()));
     picture(path, (1200, 520), &title, &legend, |area| {
         let (left, right) = area.split_horizontally(area.dim_in_pixel().0 / 2);
         let top = bins.iter().map(|b| b.2).max().unwrap_or(1) as f64;
@@ -300,8 +316,10 @@ pub fn distribution(path: &Path, data: &SweepRuns, case: &Case, q: Quantity) -> 
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(charts::err)?;
-        h.draw_series(bins.iter().map(|&(a, w, c)| Rectangle::new([(a, 0.0), (a + w, c as f64)], PALETTE[0].mix(0.6).filled())))
-            .map_err(charts::err)?;
+        h.draw_series(
+            bins.iter().map(|&(a, w, c)| Rectangle::new([(a, 0.0), (a + w, c as f64)], PALETTE[0].mix(0.6).filled())),
+        )
+        .map_err(charts::err)?;
         let mut c = ChartBuilder::on(&right)
             .margin(15)
             .x_label_area_size(50)
@@ -325,8 +343,13 @@ pub fn distribution(path: &Path, data: &SweepRuns, case: &Case, q: Quantity) -> 
         marks(&mut c, &step, Mark::Line, PALETTE[4])?;
         for status in ["ok", "unstable_at_start", "no_failure"] {
             let (mark, color) = status_style(status);
-            let pts: Vec<(f64, f64)> =
-                v.cdf.iter().enumerate().filter(|(_, c)| c.1 == status).map(|(k, c)| (c.0, (k + 1) as f64 / n as f64)).collect();
+            let pts: Vec<(f64, f64)> = v
+                .cdf
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.1 == status)
+                .map(|(k, c)| (c.0, (k + 1) as f64 / n as f64))
+                .collect();
             marks(&mut c, &pts, mark, color)?;
         }
         if let Some(t) = q.threshold() {
@@ -339,7 +362,12 @@ pub fn distribution(path: &Path, data: &SweepRuns, case: &Case, q: Quantity) -> 
 
 /// Writes every picture of a sweep into `dir`; returns the files written and notes on
 /// pictures left out.
-pub fn write_all(dir: &Path, data: &SweepRuns, threshold: f64, source: &str) -> anyhow::Result<(Vec<PathBuf>, Vec<String>)> {
+pub fn write_all(
+    dir: &Path,
+    data: &SweepRuns,
+    threshold: f64,
+    source: &str,
+) -> anyhow::Result<(Vec<PathBuf>, Vec<String>)> {
     std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
     let mut written = Vec::new();
     let mut notes = Vec::new();

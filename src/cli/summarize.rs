@@ -2,12 +2,12 @@
 //! reliability index of a sweep (see [`crate::analysis::summary`]).
 
 use crate::analysis::export::{Format, emit, from_polars, to_text};
-use crate::analysis::sweep_data::SweepRuns;
-use crate::output::table::{Column, Table};
 use crate::analysis::summary::{read_runs, summarize as summary};
+use crate::analysis::sweep_data::SweepRuns;
 use crate::output::merge::{RUNS_DIR, RUNS_FILE, merge_dir};
 use crate::output::parquet_io::{read_parquet, read_parquet_metadata};
 use crate::output::provenance::{KEY_STUDY_YAML, get, overrides_of};
+use crate::output::table::{Column, Table};
 use anyhow::bail;
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -132,9 +132,10 @@ fn narrow(full: &Table, by: &[String]) -> (Table, Vec<String>) {
         .collect();
     let mut stats: Vec<&str> = NARROW.iter().copied().filter(|n| full.column(n).is_some()).collect();
     loop {
-        let columns = keys.iter().cloned().chain(
-            stats.iter().filter_map(|n| full.columns.iter().find(|c| c.name == *n)).cloned(),
-        );
+        let columns = keys
+            .iter()
+            .cloned()
+            .chain(stats.iter().filter_map(|n| full.columns.iter().find(|c| c.name == *n)).cloned());
         let t = Table { columns: columns.collect() };
         let width = to_text(&t).lines().map(|l| l.chars().count()).max().unwrap_or(0);
         if width <= TERMINAL_COLUMNS || stats.len() <= 3 {

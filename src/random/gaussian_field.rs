@@ -15,8 +15,10 @@
 //! standard normal parts, the DFT of √(λ/M)·ξ (M = mx·my) has real and imaginary parts
 //! that are two independent fields with exactly the covariance ρ on the grid; we use
 //! the real part. A negative eigenvalue (an embedding too small for the correlation) is
-//! answered by growing the torus; should some remain, they are set to 0 only if they
-//! carry less than [`MAX_CLIPPED`] of the variance, else generation is an error.
+//! answered by growing the torus; should some remain after two enlargements, they are
+//! set to 0 if they carry less than [`MAX_CLIPPED`] of the variance (and the field
+//! rescaled to unit variance), else the torus grows on, up to a limit, then it is an
+//! error. Correlation lengths many times the body need such clipping.
 //!
 //! **FFT crate: `rustfft`** (pure Rust, maintained, any length, MIT/Apache). It is built
 //! without its SIMD features and used through the scalar planner: the SIMD kernels are
@@ -39,8 +41,10 @@ use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlannerScalar};
 use std::sync::Arc;
 
-/// The largest share of the total variance that clipped negative eigenvalues may carry.
-pub const MAX_CLIPPED: f64 = 1e-4;
+/// The largest share of the total variance that clipped negative eigenvalues may carry
+/// (accepted after two enlargements of the torus; the field is rescaled to unit
+/// variance, and its correlation is then off by about this share).
+pub const MAX_CLIPPED: f64 = 1e-3;
 
 /// The largest torus (nodes) an embedding may use: 2²² complex values, 64 MiB.
 const MAX_TORUS: usize = 1 << 22;
@@ -118,6 +122,7 @@ impl GridField {
                  use a coarser spacing"
             ));
         }
+        let mut attempts = 0;
         loop {
             let (fft_x, fft_y) = (planner.plan_fft_forward(mx), planner.plan_fft_forward(my));
             let mut c: Vec<Complex64> = Vec::with_capacity(mx * my);
@@ -135,8 +140,12 @@ impl GridField {
             // Grow the torus along both axes (padding moves the wrap-around away).
             let (nmx, nmy) = (fast_length(mx + mx / 2), fast_length(my + my / 2));
             let last = nmx * nmy > MAX_TORUS;
-            if clipped <= 1e-12 || (last && clipped <= MAX_CLIPPED) {
-                let scale = 1.0 / (mx * my) as f64;
+            attempts += 1;
+            if clipped <= 1e-12 || ((last || attempts > 2) && clipped <= MAX_CLIPPED) {
+                // Clipping adds variance: rescale so that the variance stays exactly 1.
+                let kept: f64 = c.iter().map(|l| l.re.max(0.0)).sum();
+                let sum: f64 = c.iter().map(|l| l.re).sum();
+                let scale = sum / kept / (mx * my) as f64;
                 let amplitude = c.iter().map(|l| (l.re.max(0.0) * scale).sqrt()).collect();
                 return Ok(GridField { nx, ny, spacing, ell, mx, my, amplitude, fft_x, fft_y, clipped });
             }

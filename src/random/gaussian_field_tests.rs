@@ -204,15 +204,18 @@ fn points_on_and_off_the_lattice() {
     assert!((var - 1.0).abs() < 0.06, "variance between nodes {var}");
 }
 
-/// A correlation length much longer than the body still embeds (by padding the
-/// torus), and gives an almost uniform field per realisation.
+/// A correlation length longer than the body still embeds (by padding the torus, or
+/// clipping less than MAX_CLIPPED of the variance) and keeps unit variance; a far
+/// longer one embeds or is a clear error.
 #[test]
 fn long_correlation_lengths_embed() {
-    let grid = GridField::new(40, 20, 1.0, 400.0).unwrap();
+    let grid = GridField::new(40, 20, 1.0, 100.0).unwrap();
     assert!(grid.clipped <= MAX_CLIPPED, "clipped {}", grid.clipped);
-    let f = grid.sample(&mut rng(3));
-    let spread = f.iter().copied().fold(f64::NEG_INFINITY, f64::max) - f.iter().copied().fold(f64::INFINITY, f64::min);
-    assert!(spread < 1.0, "spread {spread} of a field 10× longer than the body");
+    let var = (0..400).map(|s| grid.sample(&mut rng(500 + s))[0].powi(2)).sum::<f64>() / 400.0;
+    assert!((var - 1.0).abs() < 0.2, "variance {var}");
+    if let Err(e) = GridField::new(40, 20, 1.0, 4000.0) {
+        assert!(e.contains("correlation length 4000"), "{e}");
+    }
     assert!(GridField::new(10, 10, 1.0, 0.0).is_err());
     assert!(GridField::new(0, 10, 1.0, 1.0).is_err());
 }

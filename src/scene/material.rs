@@ -79,7 +79,8 @@ pub fn apply_heterogeneity(
         };
         base.insert(prop, vec![value; solids.len()]);
     }
-    let fields = heterogeneous_fields(spec, &base, Some(positions), seed).map_err(|e| anyhow::anyhow!("heterogeneity: {e}"))?;
+    let fields =
+        heterogeneous_fields(spec, &base, Some(positions), seed).map_err(|e| anyhow::anyhow!("heterogeneity: {e}"))?;
     for (prop, values) in fields {
         for (k, &i) in solids.iter().enumerate() {
             let v = values[k];

@@ -247,9 +247,13 @@ mod tests {
 
     #[test]
     fn duplicate_keys_are_named_with_their_path() {
-        let text = "name: x\nmaterial:\n  model: elastic\n  # a comment\n\n  density: 1\n  nested:\n    k: 1\n  density: 2\n";
+        let text =
+            "name: x\nmaterial:\n  model: elastic\n  # a comment\n\n  density: 1\n  nested:\n    k: 1\n  density: 2\n";
         let e = parse_yaml(text).unwrap_err();
-        assert_eq!((e.line, e.message.as_str()), (9, "duplicate key material.density: a key may appear only once in a mapping"));
+        assert_eq!(
+            (e.line, e.message.as_str()),
+            (9, "duplicate key material.density: a key may appear only once in a mapping")
+        );
         let e = parse_yaml("a:\n  b:\n    c: 1\n    \"c\": 2\n").unwrap_err();
         assert!(e.message.starts_with("duplicate key a.b.c:"), "{e:?}");
         let e = parse_yaml("gravity: 1\ngravity: 2\n").unwrap_err();
