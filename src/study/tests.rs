@@ -139,7 +139,7 @@ fn yaml_syntax_error_has_line_and_column() {
     assert!(e.starts_with("studies/t.yaml:"), "{e}");
     assert!(e.contains("YAML syntax error"), "{e}");
     let e = error(&text(&[("  height: 2.0", "  height: 2.0\n  width: 3")], ""), &[]);
-    assert!(e.starts_with("studies/t.yaml:7:3: YAML syntax error: duplicated key"), "{e}");
+    assert!(e.starts_with("studies/t.yaml:7:3: duplicate key scene.width: a key may appear only once"), "{e}");
 }
 
 #[test]
