@@ -144,13 +144,16 @@ fn case_x(data: &SweepRuns) -> Vec<f64> {
     }
 }
 
+/// One status's legend label, mark, colour and points (x, value).
+type StatusGroup = (String, Mark, RGBColor, Vec<(f64, Option<f64>)>);
+
 /// Every run against its case, marked by status, with the case mean and its interval.
 pub fn by_case(path: &Path, data: &SweepRuns, q: Quantity, source: &str) -> anyhow::Result<()> {
     let xs = case_x(data);
     let mut gaps: Vec<f64> = xs.windows(2).map(|w| (w[1] - w[0]).abs()).filter(|g| *g > 0.0).collect();
     gaps.sort_by(f64::total_cmp);
     let gap = gaps.first().copied().unwrap_or(1.0);
-    let mut groups: Vec<(String, Mark, RGBColor, Vec<(f64, Option<f64>)>)> = Vec::new();
+    let mut groups: Vec<StatusGroup> = Vec::new();
     let mut means = Vec::new();
     for (case, &x) in data.cases.iter().zip(&xs) {
         let runs: Vec<&RunPoint> = data.of(case).collect();

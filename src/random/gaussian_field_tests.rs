@@ -2,9 +2,9 @@
 //! correlation function, independence of the spacing, determinism.
 
 use super::*;
+use crate::random::heterogeneity::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
 use crate::random::streams::{Stream, rng_for};
 use crate::random::weibull::{Positions, heterogeneous_fields, weibull_scale};
-use crate::study::schema::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
 use std::collections::BTreeMap;
 
 fn rng(seed: u64) -> rand::rngs::ChaCha8Rng {
