@@ -131,3 +131,11 @@ fn joint_friction_keys_are_range_checked() {
     assert_eq!(code, 2);
     assert!(err.contains("fracture.residual_friction_angle") && err.contains("-3") && err.contains(":19"), "{err}");
 }
+
+#[test]
+fn duplicate_key_is_named_with_its_line() {
+    let (code, err) =
+        run_with(&GOOD.replace("  poisson_ratio: 0.3\n", "  poisson_ratio: 0.3\n  density: 2100.0\n"), &[]);
+    assert_eq!(code, 2);
+    assert!(err.contains("duplicate key material.density") && err.contains(":13"), "{err}");
+}
