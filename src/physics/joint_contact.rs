@@ -270,7 +270,8 @@ impl JointContact {
     ) -> (f64, f64) {
         let law = self.law(p, k, i, j);
         let f_n = p.mass[i] * p.mass[j] * normal_term * frame.weight;
-        let cap = (law.cohesion * frame.area + f_n * law.tan_phi) / strength_factor;
+        // An opening pair (f_n < 0, the normal viscosity can pull) carries no shear.
+        let cap = ((law.cohesion * frame.area + f_n * law.tan_phi) / strength_factor).max(0.0);
         let vt = (p.vx[i] - p.vx[j]) * frame.t[0] + (p.vy[i] - p.vy[j]) * frame.t[1];
         let stiffness = 0.5 * (p.shear[i] + p.shear[j]) / h * frame.area;
         let old = self.state.shear.get(k).copied().unwrap_or(0.0);

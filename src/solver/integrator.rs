@@ -140,11 +140,31 @@ impl Solver {
     /// of a gravity level, `stability::start`): neighbour lists, fissure cuts, forces and
     /// the time step follow the new state.
     pub fn state_changed(&mut self) {
-        if self.nl.update(&self.model.particles.x, &self.model.particles.y) && !self.model.fissures.is_empty() {
-            self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
+        if self.update_neighbours()
+            && let Some(mut jc) = self.model.joints.take()
+        {
+            jc.state.follow(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
+            self.model.joints = Some(jc);
         }
         self.evaluate_forces();
         self.dt = self.stable_dt();
+    }
+
+    /// Updates the Verlet list and, after a rebuild, everything indexed by it (the
+    /// fissure cuts, the nonlocal averaging list); true when it was rebuilt. The joint
+    /// history follows the list in `update_joints` / `state_changed`: a rebuild it
+    /// missed would leave it indexed by the old list.
+    fn update_neighbours(&mut self) -> bool {
+        let rebuilt = self.nl.update(&self.model.particles.x, &self.model.particles.y);
+        if rebuilt {
+            if !self.model.fissures.is_empty() {
+                self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
+            }
+            if let Some(n) = &mut self.nonlocal {
+                n.rebuild(&self.model);
+            }
+        }
+        rebuilt
     }
 
     fn body_scale(&self) -> BodyScale {
@@ -229,15 +249,7 @@ impl Solver {
         self.update_state(dt);
 
         self.drift(dt);
-        let rebuilt = self.nl.update(&self.model.particles.x, &self.model.particles.y);
-        if rebuilt {
-            if !self.model.fissures.is_empty() {
-                self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
-            }
-            if let Some(n) = &mut self.nonlocal {
-                n.rebuild(&self.model);
-            }
-        }
+        let rebuilt = self.update_neighbours();
         self.update_joints(rebuilt, dt);
         self.evaluate_forces();
         self.kick(half);
