@@ -1,4 +1,4 @@
-# Centre-cracked plate in uniaxial tension (issue 11 §2, tests/crack_tip.rs): a 36 mm
+# Centre-cracked plate in uniaxial tension (issue 11 §2, tests/all/crack_tip.rs): a 36 mm
 # square of brittle rock pulled apart by bonded, laterally free platens, with one
 # horizontal fissure of length 2a = 12 mm across its centre, judged on the stress
 # averaged over the critical distance l = 2 mm (fracture.nonlocal_length).

@@ -7,7 +7,7 @@
 #   1. runs tests/slurm/study.yaml in one local process (the reference);
 #   2. `iksph slurm --tasks 3 --submit`: a 3-task array and its afterok merge job;
 #      waits for both and checks that the merged folder equals the reference apart
-#      from wall_seconds (tests/slurm/main.rs, cluster_folder_equals_local_folder);
+#      from wall_seconds (tests/all/slurm.rs, cluster_folder_equals_local_folder);
 #   3. resume: submits again into a new folder, cancels task 1 after its first run
 #      (as a time limit would),
 #      checks that SLURM cancels the merge job, resubmits the same command and
@@ -126,9 +126,9 @@ cargo build --release --quiet --bin iksph
 BIN=${CARGO_TARGET_DIR:-$ROOT/target}/release/iksph
 [[ -x $BIN ]] || fail "$BIN was not built"
 # The test binary itself, so that comparing needs no further cargo call.
-COMPARE=$(cargo test --release --quiet --test slurm --no-run --message-format=json |
-    grep '"name":"slurm"' | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
-[[ -x $COMPARE ]] || fail "the comparison test (tests/slurm/main.rs) was not built"
+COMPARE=$(cargo test --release --quiet --test all --no-run --message-format=json |
+    grep '"name":"all"' | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
+[[ -x $COMPARE ]] || fail "the comparison test (tests/all/slurm.rs) was not built"
 
 # ---- private munged, slurmctld, slurmd on 127.0.0.1
 T=$(mktemp -d /tmp/iksph-slurm.XXXXXX)
@@ -234,9 +234,9 @@ $got
 wanted
 $want"
 }
-compare() { # folder: equal to $T/local apart from wall_seconds (tests/slurm/main.rs)
+compare() { # folder: equal to $T/local apart from wall_seconds (tests/all/slurm.rs)
     if IKSPH_SLURM_LOCAL=$T/local IKSPH_SLURM_CLUSTER=$1 "$COMPARE" --ignored --exact \
-        cluster_folder_equals_local_folder --nocapture >"$T/compare.txt" 2>&1; then
+        slurm::cluster_folder_equals_local_folder --nocapture >"$T/compare.txt" 2>&1; then
         pass "$(grep 'runs equal' "$T/compare.txt")"
     else
         cat "$T/compare.txt" >&2

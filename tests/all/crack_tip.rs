@@ -3,8 +3,7 @@
 //! `studies/validation/crack_plate.yaml` (36 mm square, 2a = 12 mm, σt = 8 MPa,
 //! ℓ = 2 mm, so K_Ic = σt√(πℓ) = 0.634 MPa√m).
 
-mod common;
-use common::{figure, run_study, with_threads};
+use crate::common::{figure, run_study, with_threads};
 
 const PLATE: &str = "studies/validation/crack_plate.yaml";
 const TENSILE_STRENGTH: f64 = 8.0e6;

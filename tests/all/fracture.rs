@@ -1,7 +1,6 @@
 //! IKSPH fracture on the compression specimen (validation-references.md, "Strength").
 
-mod common;
-use common::{figure, run_study};
+use crate::common::{figure, run_study};
 
 const UCS: &str = "studies/validation/ucs_homogeneous.yaml";
 

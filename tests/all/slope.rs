@@ -8,8 +8,7 @@
 //! factor of 2, a bisection that never ran, or a failure criterion that ignores a
 //! slumped crest.
 
-mod common;
-use common::{figure, run_study};
+use crate::common::{figure, run_study};
 use iksph::run::RunResult;
 use iksph::stability::Level;
 use std::sync::OnceLock;

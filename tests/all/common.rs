@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests.
-#![allow(dead_code)]
+#![allow(dead_code)] // each test module uses a different part
 
 use iksph::run::{RunResult, execute};
 use iksph::study::{expand, load_study};

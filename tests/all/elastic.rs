@@ -1,7 +1,6 @@
 //! The SPH elastic core against elasticity (validation-references.md, "Elasticity").
 
-mod common;
-use common::{figure, run_study, with_threads};
+use crate::common::{figure, run_study, with_threads};
 
 const COLUMN: &str = "studies/validation/elastic_column.yaml";
 const PLATE: &str = "studies/validation/oscillating_plate.yaml";

@@ -10,9 +10,7 @@
 //! frame (`Model::external`), so the joint's dip θ and its angle α to the lattice are
 //! independent.
 
-mod common;
-
-use common::with_threads;
+use crate::common::with_threads;
 use iksph::random::fissures::Fissure;
 use iksph::scene;
 use iksph::solver::Solver;
