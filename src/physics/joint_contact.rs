@@ -94,6 +94,8 @@ pub struct JointContact {
     /// Broken rock (residual friction, no cohesion).
     pub residual: Coulomb,
     pub state: JointState,
+    /// The buffer the next `update_shear` writes the new history into.
+    spare_shear: Vec<f64>,
 }
 
 /// Per stored pair of the Verlet list: the shear force and the cutting fissure.
@@ -175,6 +177,11 @@ pub struct PairFrame {
 }
 
 impl JointContact {
+    /// Fissure faces of strength `joint`, broken rock of `residual`; no history yet.
+    pub fn new(joint: Coulomb, residual: Coulomb) -> JointContact {
+        JointContact { joint, residual, state: JointState::default(), spare_shear: Vec::new() }
+    }
+
     /// The frame of the `k`-th stored pair (i, j) at separation r_ij = (dx, dy), |r| = r,
     /// kernel gradient factor `f`.
     #[inline]
@@ -303,30 +310,53 @@ pub fn update_shear(
 ) {
     let kernel = s.kernel;
     let support2 = kernel.support() * kernel.support();
+    // The new values go to spare buffers (the step reads the old history), one
+    // disjoint row per particle, so the parallel gather allocates nothing per step.
+    let mut shear = std::mem::take(&mut jc.spare_shear);
+    let mut force = std::mem::take(&mut jc.state.force);
+    shear.resize(nl.indices.len(), 0.0);
+    force.resize(nl.indices.len(), 0.0);
     let this = &*jc;
-    let rows: Vec<Vec<(f64, f64)>> = (0..p.len())
-        .into_par_iter()
-        .map(|i| {
-            (nl.offsets[i]..nl.offsets[i + 1])
-                .map(|k| {
-                    let j = nl.indices[k] as usize;
-                    let (dx, dy) = (p.x[i] - p.x[j], p.y[i] - p.y[j]);
-                    let r2 = dx * dx + dy * dy;
-                    if r2 >= support2 || r2 == 0.0 || !contact(k, i, j) {
-                        return (0.0, 0.0);
-                    }
-                    let r = r2.sqrt();
-                    let frame = this.frame(s.fissures, p, k, i, j, [dx, dy, r], kernel.grad_factor(r));
-                    let normal =
-                        JointContact::normal_term(p, s.viscosity, kernel.h, s.sound_speed, &frame, (i, j), [dx, dy, r]);
-                    this.updated_shear(p, &frame, k, i, j, normal, kernel.h, s.dt, s.strength_factor)
-                })
-                .collect()
-        })
-        .collect();
-    let all = rows.concat();
-    jc.state.shear = all.iter().map(|v| v.0).collect();
-    jc.state.force = all.iter().map(|v| v.1).collect();
+    let rows = rows_mut(&mut shear, &nl.offsets).into_par_iter().zip(rows_mut(&mut force, &nl.offsets));
+    rows.enumerate().for_each(|(i, (shear_row, force_row))| {
+        let first = nl.offsets[i];
+        for (a, (shear_k, force_k)) in shear_row.iter_mut().zip(force_row.iter_mut()).enumerate() {
+            let k = first + a;
+            let j = nl.indices[k] as usize;
+            let (dx, dy) = (p.x[i] - p.x[j], p.y[i] - p.y[j]);
+            let r2 = dx * dx + dy * dy;
+            (*shear_k, *force_k) = if r2 >= support2 || r2 == 0.0 || !contact(k, i, j) {
+                (0.0, 0.0)
+            } else {
+                let r = r2.sqrt();
+                let frame = this.frame(s.fissures, p, k, i, j, [dx, dy, r], kernel.grad_factor(r));
+                let normal =
+                    JointContact::normal_term(p, s.viscosity, kernel.h, s.sound_speed, &frame, (i, j), [dx, dy, r]);
+                this.updated_shear(p, &frame, k, i, j, normal, kernel.h, s.dt, s.strength_factor)
+            };
+        }
+    });
+    jc.spare_shear = std::mem::replace(&mut jc.state.shear, shear);
+    jc.state.force = force;
+}
+
+/// No pair is a contact pair (no fissure cuts a pair, no particle is broken): every
+/// history is zero, as `update_shear` would find, without visiting the pairs.
+pub fn rest(jc: &mut JointContact) {
+    jc.state.shear.fill(0.0);
+    jc.state.force.clear();
+}
+
+/// `buf` split into one row per particle, as the Verlet list's `offsets` split its pairs.
+fn rows_mut<'a>(buf: &'a mut [f64], offsets: &[usize]) -> Vec<&'a mut [f64]> {
+    let mut rest = buf;
+    let mut rows = Vec::with_capacity(offsets.len().saturating_sub(1));
+    for w in offsets.windows(2) {
+        let (row, tail) = std::mem::take(&mut rest).split_at_mut(w[1] - w[0]);
+        rows.push(row);
+        rest = tail;
+    }
+    rows
 }
 
 #[cfg(test)]
@@ -379,11 +409,7 @@ mod tests {
         p.y_ref[1] = -0.3;
         let f = Fissure::from_centre(0.5, 0.1, 4.0, 20.0);
         let nl = NeighbourList::build(&p.x, &p.y, 1.6, 0.1);
-        let mut jc = JointContact {
-            joint: Coulomb::new(30.0, 0.0),
-            residual: Coulomb::new(30.0, 0.0),
-            state: JointState::default(),
-        };
+        let mut jc = JointContact::new(Coulomb::new(30.0, 0.0), Coulomb::new(30.0, 0.0));
         for cut in [true, false] {
             let fissures = if cut { vec![f] } else { vec![] };
             let near = if cut { vec![vec![0u32], vec![0u32]] } else { vec![vec![], vec![]] };

@@ -169,7 +169,7 @@ fn joint_contact(study: &Study, fracture: &Fracture) -> JointContact {
         .as_ref()
         .map_or((crate::random::fissures::DEFAULT_JOINT_FRICTION, 0.0), |f| (f.friction_angle, f.cohesion));
     let phi_r = fracture.residual_friction_angle.or(study.material.friction_angle).unwrap_or(phi_j);
-    JointContact { joint: Coulomb::new(phi_j, c_j), residual: Coulomb::new(phi_r, 0.0), state: Default::default() }
+    JointContact::new(Coulomb::new(phi_j, c_j), Coulomb::new(phi_r, 0.0))
 }
 
 /// Wall layers so that a solid particle's support is always full: at least three,

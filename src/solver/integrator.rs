@@ -269,6 +269,13 @@ impl Solver {
         if rebuilt {
             jc.state.follow(&self.nl, &m.particles, &self.near_fissures, &m.fissures);
         }
+        // Intact rock that no fissure cuts has no contact pair: skip the pair walk
+        // (most of a brittle run's steps before the first crack).
+        if m.particles.xi.iter().all(|&xi| xi == 1.0) && !self.cuts.iter().any(|&cut| cut) {
+            joint_contact::rest(&mut jc);
+            self.model.joints = Some(jc);
+            return;
+        }
         let pass = self.pass();
         let contact = |k: usize, i: usize, j: usize| {
             m.particles.kind[i] == Kind::Solid
