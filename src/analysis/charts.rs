@@ -191,9 +191,11 @@ pub struct Bar {
 }
 
 /// Horizontal bars of values in [−1, 1] (top to bottom in the given order), each with
-/// its interval and its value written beside it, names to the left.
+/// its interval; left of the axis, each bar's name and value (there, a value never
+/// collides with a whisker or the axis labels, as it did written beside its bar).
 pub fn bars(area: &Area, bars: &[Bar], x_desc: &str) -> anyhow::Result<()> {
-    let longest = bars.iter().map(|b| b.name.chars().count()).max().unwrap_or(4) as u32;
+    let label = |b: &Bar| format!("{}   {:+.2}", b.name, b.value);
+    let longest = bars.iter().map(|b| label(b).chars().count()).max().unwrap_or(4) as u32;
     let n = bars.len() as f64;
     let mut chart = ChartBuilder::on(area)
         .margin(15)
@@ -231,14 +233,6 @@ pub fn bars(area: &Area, bars: &[Bar], x_desc: &str) -> anyhow::Result<()> {
             ];
             chart.draw_series(l.into_iter().map(|l| PathElement::new(l, s))).map_err(err)?;
         }
-        let (anchor, at) = match b.value >= 0.0 {
-            true => (HPos::Left, b.interval.map_or(b.value, |i| i.1).max(b.value) + 0.03),
-            false => (HPos::Right, b.interval.map_or(b.value, |i| i.0).min(b.value) - 0.03),
-        };
-        let style = TextStyle::from((FONT, 13)).pos(Pos::new(anchor, VPos::Center));
-        chart
-            .draw_series(std::iter::once(Text::new(format!("{:+.2}", b.value), (at.clamp(-0.99, 0.99), y(k)), style)))
-            .map_err(err)?;
     }
     chart
         .draw_series(std::iter::once(PathElement::new(vec![(0.0, -0.6), (0.0, n - 0.4)], BLACK.stroke_width(1))))
@@ -247,7 +241,7 @@ pub fn bars(area: &Area, bars: &[Bar], x_desc: &str) -> anyhow::Result<()> {
     let style = TextStyle::from((FONT, 14)).pos(Pos::new(HPos::Right, VPos::Center));
     for (k, b) in bars.iter().enumerate() {
         let (px, py) = chart.backend_coord(&(-1.0, y(k)));
-        area.draw(&Text::new(b.name.clone(), (px - ox - 8, py - oy), style.clone())).map_err(err)?;
+        area.draw(&Text::new(label(b), (px - ox - 8, py - oy), style.clone())).map_err(err)?;
     }
     Ok(())
 }

@@ -28,9 +28,17 @@ fn running_panel(
     y_range: Option<(f64, f64)>,
 ) -> anyhow::Result<()> {
     let n_max = series.iter().flat_map(|s| s.iter().map(|r| r.k)).max().unwrap_or(1) as f64;
+    // Both quantities (SF, crack counts) are ≥ 0: the t-interval of two or three runs
+    // can reach below 0, but the axis need not.
     let (y0, y1) = y_range.unwrap_or_else(|| {
-        padded(series.iter().flat_map(|s| s.iter().flat_map(|r| r.interval.map_or([r.value, r.value], |i| [i.0, i.1]))))
+        let (lo, hi) = padded(
+            series.iter().flat_map(|s| s.iter().flat_map(|r| r.interval.map_or([r.value, r.value], |i| [i.0, i.1]))),
+        );
+        (lo.max(-0.02 * hi.abs()), hi)
     });
+    // Cases side by side around each run count, so equal values (P(failure) = 0 in
+    // several cases, say) do not hide each other's lines.
+    let dodge = |c: usize| 0.08 * (c as f64 - 0.5 * (series.len() as f64 - 1.0)) / (series.len() as f64).max(1.0);
     let mut chart = ChartBuilder::on(area)
         .margin(15)
         .x_label_area_size(50)
@@ -52,11 +60,12 @@ fn running_panel(
         let color = PALETTE[c % PALETTE.len()];
         let with: Vec<&Running> = s.iter().filter(|r| r.interval.is_some()).collect();
         if with.len() >= 2 {
-            let mut band: Vec<(f64, f64)> = with.iter().map(|r| (r.k as f64, r.interval.unwrap().1.min(y1))).collect();
-            band.extend(with.iter().rev().map(|r| (r.k as f64, r.interval.unwrap().0.max(y0))));
+            let x = |r: &Running| r.k as f64 + dodge(c);
+            let mut band: Vec<(f64, f64)> = with.iter().map(|r| (x(r), r.interval.unwrap().1.min(y1))).collect();
+            band.extend(with.iter().rev().map(|r| (x(r), r.interval.unwrap().0.max(y0))));
             marks(&mut chart, &band, Mark::Box, color)?;
         }
-        let line: Vec<(f64, f64)> = s.iter().map(|r| (r.k as f64, r.value)).collect();
+        let line: Vec<(f64, f64)> = s.iter().map(|r| (r.k as f64 + dodge(c), r.value)).collect();
         marks(&mut chart, &line, Mark::Line, color)?;
         marks(&mut chart, &line, Mark::Dot, color)?;
     }
