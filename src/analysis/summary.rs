@@ -19,6 +19,7 @@
 
 use std::path::Path;
 
+use crate::solver::RunStatus;
 use anyhow::{Result, bail};
 use polars::prelude::*;
 
@@ -60,17 +61,18 @@ pub fn summarize(runs: DataFrame, by: &[String], threshold: f64) -> Result<DataF
             bail!("runs table has no column `{key}`; its columns are: {}", names.join(", "));
         }
     }
-    let st = |s: &str| col("status").eq(lit(s));
-    let ok = st("ok");
-    let bounded = st("no_failure").or(st("unstable_at_start"));
+    let st = |s: RunStatus| col("status").eq(lit(s.as_str()));
+    let ok = st(RunStatus::Ok);
+    let bounded = st(RunStatus::NoFailure).or(st(RunStatus::UnstableAtStart));
     let answered = ok.clone().or(bounded);
     let below = ok
         .clone()
-        .or(st("no_failure"))
+        .or(st(RunStatus::NoFailure))
         .and(col("sf").lt(lit(threshold)))
-        .or(st("unstable_at_start").and(col("sf_high").lt_eq(lit(threshold))))
+        .or(st(RunStatus::UnstableAtStart).and(col("sf_high").lt_eq(lit(threshold))))
         .fill_null(lit(false));
-    let failed = st("error").or(st("panic")).or(st("diverged")).or(st("not_converged"));
+    // The one list of failures (`RunStatus::is_failure`), as the progress line counts.
+    let failed = RunStatus::ALL.into_iter().filter(|s| s.is_failure()).map(st).reduce(Expr::or).expect("failures");
     let count = |e: Expr, name: &str| e.cast(DataType::UInt32).sum().alias(name);
     let sf = col("sf").filter(ok.clone());
     let q = |p: f64, name: &str| sf.clone().quantile(lit(p), QuantileMethod::Linear).alias(name);
@@ -91,10 +93,10 @@ pub fn summarize(runs: DataFrame, by: &[String], threshold: f64) -> Result<DataF
         mean_ok("cracks_shear"),
         mean_ok("cracks_total"),
         mean_ok("fissure_particles"),
-        count(st("no_failure"), "no_failure"),
-        count(st("unstable_at_start"), "unstable_at_start"),
+        count(st(RunStatus::NoFailure), "no_failure"),
+        count(st(RunStatus::UnstableAtStart), "unstable_at_start"),
         count(failed, "failed"),
-        count(st("diverged"), "diverged"),
+        count(st(RunStatus::Diverged), "diverged"),
     ];
     let keys: Vec<Expr> = by.iter().map(|k| col(k.as_str())).collect();
     let sort_by: Vec<PlSmallStr> = by.iter().map(|k| k.as_str().into()).collect();

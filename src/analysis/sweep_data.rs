@@ -1,7 +1,8 @@
 //! A sweep's runs table as the pictures need it: one record per run, the cases with
 //! their design values, and the numeric inputs a rank correlation can use.
 
-use anyhow::{Context, Result};
+use crate::solver::RunStatus;
+use anyhow::{Context, Result, bail};
 use polars::prelude::{DataFrame, DataType};
 use std::collections::BTreeMap;
 
@@ -14,7 +15,7 @@ pub const RUN_INPUTS: [&str; 3] = ["fissure_count", "fissure_length_mean", "fiss
 pub struct RunPoint {
     pub run_index: u64,
     pub case_id: u64,
-    pub status: String,
+    pub status: RunStatus,
     pub sf: Option<f64>,
     pub sf_high: Option<f64>,
     pub cracks_total: Option<f64>,
@@ -23,14 +24,14 @@ pub struct RunPoint {
 impl RunPoint {
     /// The run gave a stability answer (`ok`, `no_failure`, `unstable_at_start`).
     pub fn answered(&self) -> bool {
-        matches!(self.status.as_str(), "ok" | "no_failure" | "unstable_at_start")
+        matches!(self.status, RunStatus::Ok | RunStatus::NoFailure | RunStatus::UnstableAtStart)
     }
 
     /// Below the threshold, as `summarize` counts it (`None`: no answer).
     pub fn below(&self, threshold: f64) -> Option<bool> {
-        match self.status.as_str() {
-            "ok" | "no_failure" => Some(self.sf.is_some_and(|s| s < threshold)),
-            "unstable_at_start" => Some(self.sf_high.is_some_and(|s| s <= threshold)),
+        match self.status {
+            RunStatus::Ok | RunStatus::NoFailure => Some(self.sf.is_some_and(|s| s < threshold)),
+            RunStatus::UnstableAtStart => Some(self.sf_high.is_some_and(|s| s <= threshold)),
             _ => None,
         }
     }
@@ -39,9 +40,9 @@ impl RunPoint {
     /// `no_failure` runs (the latter at its bound), −∞ for `unstable_at_start` (below
     /// every other run; they tie among themselves), `None` without an answer.
     pub fn sf_rank_value(&self) -> Option<f64> {
-        match self.status.as_str() {
-            "ok" | "no_failure" => self.sf,
-            "unstable_at_start" => Some(f64::NEG_INFINITY),
+        match self.status {
+            RunStatus::Ok | RunStatus::NoFailure => self.sf,
+            RunStatus::UnstableAtStart => Some(f64::NEG_INFINITY),
             _ => None,
         }
     }
@@ -110,13 +111,17 @@ impl SweepRuns {
             Ok(c.cast(&DataType::UInt64)?.u64()?.iter().map(|x| x.unwrap_or(0)).collect())
         };
         let (run_index, case_id) = (u("run_index")?, u("case_id")?);
-        let status: Vec<String> = df
-            .column("status")
-            .context("runs table has no `status`")?
-            .str()?
-            .iter()
-            .map(|s| s.unwrap_or("").to_string())
-            .collect();
+        let mut status = Vec::with_capacity(df.height());
+        for (row, name) in df.column("status").context("runs table has no `status`")?.str()?.iter().enumerate() {
+            let name = name.unwrap_or("");
+            match RunStatus::parse(name) {
+                Some(s) => status.push(s),
+                None => bail!(
+                    "runs table row {row}: unknown status `{name}` (known: {})",
+                    RunStatus::ALL.map(RunStatus::as_str).join(", ")
+                ),
+            }
+        }
         let col = |name: &str| -> Result<Vec<Option<f64>>> {
             Ok(f64_column(df, name)?.unwrap_or_else(|| vec![None; df.height()]))
         };
@@ -128,7 +133,7 @@ impl SweepRuns {
             .map(|&i| RunPoint {
                 run_index: run_index[i],
                 case_id: case_id[i],
-                status: status[i].clone(),
+                status: status[i],
                 sf: sf[i],
                 sf_high: sf_high[i],
                 cracks_total: cracks[i],
@@ -191,6 +196,6 @@ impl SweepRuns {
 
     /// Whether any `ok` run has cracks: the crack charts apply.
     pub fn has_cracks(&self) -> bool {
-        self.runs.iter().any(|r| r.status == "ok" && r.cracks_total.is_some_and(|c| c > 0.0))
+        self.runs.iter().any(|r| r.status == RunStatus::Ok && r.cracks_total.is_some_and(|c| c > 0.0))
     }
 }

@@ -15,6 +15,7 @@ use super::plots::{FONT, PALETTE};
 use super::stats::{histogram, mean_ci};
 use super::summary::{Z95, wilson};
 use super::sweep_data::{Case, RunPoint, SweepRuns};
+use crate::solver::RunStatus;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -58,43 +59,41 @@ impl Quantity {
 
     /// The value of `run` the chart draws and how; `None` value: the run has none.
     pub fn point(self, run: &RunPoint) -> (Option<f64>, Mark, RGBColor) {
-        let status = run.status.as_str();
         let value = match self {
-            Quantity::SafetyFactor { .. } => match status {
-                "unstable_at_start" => run.sf_high,
-                "ok" | "no_failure" => run.sf,
+            Quantity::SafetyFactor { .. } => match run.status {
+                RunStatus::UnstableAtStart => run.sf_high,
+                RunStatus::Ok | RunStatus::NoFailure => run.sf,
                 _ => None,
             },
             Quantity::Cracks => run.cracks_total,
         };
-        let (mark, color) = status_style(status);
+        let (mark, color) = status_style(run.status);
         (value, if value.is_none() { Mark::Cross } else { mark }, color)
     }
 
     /// The values a mean, histogram or rank correlation uses: `ok` runs only.
     pub fn ok_value(self, run: &RunPoint) -> Option<f64> {
-        (run.status == "ok").then(|| self.point(run).0).flatten()
+        (run.status == RunStatus::Ok).then(|| self.point(run).0).flatten()
     }
 }
 
 /// Mark and colour of a status.
-pub fn status_style(status: &str) -> (Mark, RGBColor) {
+pub fn status_style(status: RunStatus) -> (Mark, RGBColor) {
     match status {
-        "ok" => (Mark::Dot, PALETTE[0]),
-        "no_failure" => (Mark::Up, PALETTE[2]),
-        "unstable_at_start" => (Mark::Down, PALETTE[1]),
-        "diverged" => (Mark::Cross, PALETTE[3]),
-        "not_converged" => (Mark::Cross, PALETTE[4]),
-        _ => (Mark::Cross, PALETTE[5]),
+        RunStatus::Ok => (Mark::Dot, PALETTE[0]),
+        RunStatus::NoFailure => (Mark::Up, PALETTE[2]),
+        RunStatus::UnstableAtStart => (Mark::Down, PALETTE[1]),
+        RunStatus::Diverged => (Mark::Cross, PALETTE[3]),
+        RunStatus::NotConverged => (Mark::Cross, PALETTE[4]),
+        RunStatus::Error | RunStatus::Panic => (Mark::Cross, PALETTE[5]),
     }
 }
 
 /// What a status's mark means, for the legend.
-fn status_label(status: &str, q: Quantity) -> String {
+fn status_label(status: RunStatus, q: Quantity) -> String {
     match (status, q) {
-        ("ok", _) => "ok".into(),
-        ("no_failure", Quantity::SafetyFactor { .. }) => "no_failure (SF ≥ value)".into(),
-        ("unstable_at_start", Quantity::SafetyFactor { .. }) => "unstable_at_start (SF < value)".into(),
+        (RunStatus::NoFailure, Quantity::SafetyFactor { .. }) => "no_failure (SF ≥ value)".into(),
+        (RunStatus::UnstableAtStart, Quantity::SafetyFactor { .. }) => "unstable_at_start (SF < value)".into(),
         (s, _) => s.to_string(),
     }
 }
@@ -161,7 +160,7 @@ pub fn by_case(path: &Path, data: &SweepRuns, q: Quantity, source: &str) -> anyh
         for (k, run) in runs.iter().enumerate() {
             let dx = if n > 1 { 0.3 * gap * (k as f64 / (n - 1) as f64 - 0.5) } else { 0.0 };
             let (value, mark, color) = q.point(run);
-            let label = status_label(&run.status, q);
+            let label = status_label(run.status, q);
             match groups.iter_mut().find(|g| g.0 == label) {
                 Some(g) => g.3.push((x + dx, value)),
                 None => groups.push((label, mark, color, vec![(x + dx, value)])),
@@ -245,7 +244,7 @@ pub fn by_case(path: &Path, data: &SweepRuns, q: Quantity, source: &str) -> anyh
 struct CaseValues {
     ok: Vec<f64>,
     /// (value, status) of every run the CDF counts.
-    cdf: Vec<(f64, String)>,
+    cdf: Vec<(f64, RunStatus)>,
     without: usize,
 }
 
@@ -254,12 +253,12 @@ fn case_values(data: &SweepRuns, case: &Case, q: Quantity) -> CaseValues {
     for run in data.of(case) {
         let counted = match q {
             Quantity::SafetyFactor { .. } => run.answered(),
-            Quantity::Cracks => run.status == "ok",
+            Quantity::Cracks => run.status == RunStatus::Ok,
         };
         match (q.point(run).0, counted) {
             (Some(x), true) => {
-                v.cdf.push((x, run.status.clone()));
-                if run.status == "ok" {
+                v.cdf.push((x, run.status));
+                if run.status == RunStatus::Ok {
                     v.ok.push(x);
                 }
             }
@@ -284,7 +283,7 @@ pub fn distribution(path: &Path, data: &SweepRuns, case: &Case, q: Quantity) -> 
         }
     }
     let mut legend = vec![entry(format!("ok ({})", v.ok.len()), Mark::Box, PALETTE[0])];
-    for status in ["unstable_at_start", "no_failure"] {
+    for status in [RunStatus::UnstableAtStart, RunStatus::NoFailure] {
         let k = v.cdf.iter().filter(|c| c.1 == status).count();
         if k > 0 {
             let (mark, color) = status_style(status);
@@ -344,7 +343,7 @@ pub fn distribution(path: &Path, data: &SweepRuns, case: &Case, q: Quantity) -> 
         }
         step.push((x1, if n > 0 { 1.0 } else { 0.0 }));
         marks(&mut c, &step, Mark::Line, PALETTE[4])?;
-        for status in ["ok", "unstable_at_start", "no_failure"] {
+        for status in [RunStatus::Ok, RunStatus::UnstableAtStart, RunStatus::NoFailure] {
             let (mark, color) = status_style(status);
             let pts: Vec<(f64, f64)> = v
                 .cdf
