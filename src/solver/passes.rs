@@ -44,13 +44,10 @@ impl Pass<'_> {
         let support = self.model.kernel.support();
         for k in self.nl.offsets[i]..self.nl.offsets[i + 1] {
             let j = self.nl.indices[k] as usize;
-            let mode = self.mode(k, i, j);
-            if !keep(mode) {
-                continue;
-            }
             let (dx, dy) = (p.x[i] - p.x[j], p.y[i] - p.y[j]);
             let r2 = dx * dx + dy * dy;
-            if r2 < support * support {
+            // The distance first: the skin's pairs need no pair-mode test.
+            if r2 < support * support && keep(self.mode(k, i, j)) {
                 f(j, dx, dy, r2);
             }
         }
@@ -215,11 +212,14 @@ impl Pass<'_> {
     #[inline(always)]
     fn pair_acceleration(&self, c: &ForceContext, i: usize, j: usize, k: usize) -> [f64; 2] {
         let p = c.p;
-        let mode = self.mode(k, i, j);
         let (dx, dy) = (p.x[i] - p.x[j], p.y[i] - p.y[j]);
         let r2 = dx * dx + dy * dy;
         let support = c.kernel.support();
-        if mode == PairMode::Nothing || r2 >= support * support {
+        if r2 >= support * support {
+            return [0.0; 2];
+        }
+        let mode = self.mode(k, i, j);
+        if mode == PairMode::Nothing {
             return [0.0; 2];
         }
         let (w, f) = c.kernel.w_and_grad_factor(r2.sqrt());
