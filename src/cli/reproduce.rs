@@ -87,8 +87,10 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         spec.replicate,
         seed_hex(spec.seed)
     );
-    let exec = |s: &crate::study::RunSpec| crate::run::execute(&s.study, s.seed);
-    let (outcome, wall) = execute_caught(spec, &pool, &exec);
+    let exec = |s: &crate::study::RunSpec, watch: crate::stability::Watch| {
+        crate::run::execute_watched(&s.study, s.seed, watch)
+    };
+    let (outcome, wall) = execute_caught(spec, &pool, &exec, &|_| {});
     let rec = row::record(&RowSchema::of(&specs), spec, outcome.as_ref(), wall)?;
 
     let out = dir.join("reproduce").join(i.to_string());

@@ -2,6 +2,7 @@
 //! of its design through [`crate::runner`].
 
 use crate::output::{atomic, parquet_io, provenance};
+use crate::runner::progress::RunWatch;
 use crate::runner::{self, ProgressMode, Shard, SweepOptions};
 use crate::solver::RunStatus;
 use crate::study::{self, LoadedStudy, RunSpec};
@@ -59,7 +60,10 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
         eprintln!("note: --shard and --fail-fast apply to designs; this study is a single run");
     }
     super::init_threads(args.threads)?;
-    let result = crate::run::execute(&spec.study, spec.seed)?;
+    let watch = RunWatch::start(ProgressMode::auto(args.quiet));
+    let result = crate::run::execute_watched(&spec.study, spec.seed, &|p| watch.update(p));
+    watch.finish();
+    let result = result?;
     let meta = provenance::study_provenance(&loaded.source, &study::design_hash(loaded), &loaded.overrides);
     let summary = result.summary(&spec.study);
     parquet_io::write_parquet(&out.join("particles.parquet"), &crate::run::tables::particles(&result.solver)?, &meta)?;

@@ -10,7 +10,7 @@ pub mod tables;
 use crate::scene::{self, Body};
 use crate::solver::relax::{self, RunOutcome};
 use crate::solver::{History, RunStatus, Solver};
-use crate::stability::{self, FactorKind, StabilityResult};
+use crate::stability::{self, FactorKind, StabilityResult, Watch};
 use crate::study::schema::{AnalysisMethod, Scene, Study, Until};
 use serde_json::{Map, Value, json};
 use std::time::Instant;
@@ -95,6 +95,11 @@ pub fn crack_counts(p: &crate::sph::Particles) -> (u64, u64, u64) {
 
 /// Runs one study (which must have passed validation).
 pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
+    execute_watched(study, seed, &|_| {})
+}
+
+/// [`execute`], telling `watch` how a stability search is going while it runs.
+pub fn execute_watched(study: &Study, seed: u64, watch: Watch) -> anyhow::Result<RunResult> {
     let started = Instant::now();
     let scene = scene::build(study, seed)?;
     let body = scene.body;
@@ -112,7 +117,7 @@ pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
                 Scene::Slope(s) => s.height.unwrap_or(body.height()),
                 _ => body.height(),
             };
-            let r = stability::search(&mut solver, kind, a, study.run.max_steps, height);
+            let r = stability::search(&mut solver, kind, a, study.run.max_steps, height, watch);
             let outcome = match r.status {
                 RunStatus::Diverged => RunOutcome::Diverged(crate::solver::checks::Divergence {
                     step: solver.step,

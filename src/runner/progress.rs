@@ -2,13 +2,16 @@
 //! (at most one every [`LOG_EVERY`], plus one per failed run) when it is not, e.g. in
 //! a SLURM log, and nothing with `--quiet`.
 
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::row::{RunRecord, failure_status};
 use crate::solver::RunStatus;
+use crate::stability::SearchProgress;
 
 /// The shortest interval between two periodic log lines.
 pub const LOG_EVERY: Duration = Duration::from_secs(10);
@@ -44,6 +47,8 @@ pub struct Progress {
     sf_n: u64,
     started: Instant,
     last_log: Instant,
+    /// The latest progress of each run in progress (by run index).
+    running: BTreeMap<u64, SearchProgress>,
 }
 
 impl Progress {
@@ -61,7 +66,18 @@ impl Progress {
             bar
         });
         let now = Instant::now();
-        let p = Progress { mode, bar, pending, done: 0, failed: 0, sf_sum: 0.0, sf_n: 0, started: now, last_log: now };
+        let p = Progress {
+            mode,
+            bar,
+            pending,
+            done: 0,
+            failed: 0,
+            sf_sum: 0.0,
+            sf_n: 0,
+            started: now,
+            last_log: now,
+            running: BTreeMap::new(),
+        };
         if mode == ProgressMode::Log {
             eprintln!("{header}");
         }
@@ -76,9 +92,26 @@ impl Progress {
         format!("{} failed · {sf}", self.failed)
     }
 
+    /// The bar's message: the counts, and the run in progress with the lowest index.
+    fn message(&self) -> String {
+        match self.running.iter().next() {
+            Some((run, p)) => format!("{} · run {run}: {}", self.counts(), p.describe()),
+            None => self.counts(),
+        }
+    }
+
+    /// The latest progress of a run in progress (`stability::progress`).
+    pub fn running(&mut self, run_index: u64, p: SearchProgress) {
+        self.running.insert(run_index, p);
+        if let Some(bar) = &self.bar {
+            bar.set_message(self.message());
+        }
+    }
+
     /// Counts a finished run; a failed one is reported on a line of its own.
     pub fn record(&mut self, rec: &RunRecord) {
         self.done += 1;
+        self.running.remove(&rec.run_index);
         if failure_status(&rec.status) {
             self.failed += 1;
             let why = rec.message.as_deref().unwrap_or("");
@@ -89,7 +122,7 @@ impl Progress {
             self.sf_n += 1;
         }
         if let Some(bar) = &self.bar {
-            bar.set_message(self.counts());
+            bar.set_message(self.message());
             bar.inc(1);
         }
         self.tick();
@@ -111,6 +144,9 @@ impl Progress {
         }
         self.last_log = Instant::now();
         eprintln!("{}", self.status_line());
+        for (run, p) in &self.running {
+            eprintln!("  run {run}: {}", p.describe());
+        }
     }
 
     fn status_line(&self) -> String {
@@ -130,6 +166,51 @@ impl Progress {
             _ => return,
         }
         eprintln!("{}", self.status_line());
+    }
+}
+
+/// Progress inside a single run (a study without design): a spinner with the search's
+/// state on a terminal, a line at most every [`LOG_EVERY`] (and one per finished
+/// level) in a log, nothing when quiet.
+pub struct RunWatch {
+    mode: ProgressMode,
+    bar: Option<ProgressBar>,
+    started: Instant,
+    last_log: Mutex<Instant>,
+}
+
+impl RunWatch {
+    pub fn start(mode: ProgressMode) -> RunWatch {
+        let bar = (mode == ProgressMode::Bar).then(|| {
+            let style = ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}").expect("a valid template");
+            let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr()).with_style(style);
+            bar.enable_steady_tick(Duration::from_millis(200));
+            bar
+        });
+        let now = Instant::now();
+        RunWatch { mode, bar, started: now, last_log: Mutex::new(now) }
+    }
+
+    /// Shows the search's latest state.
+    pub fn update(&self, p: &SearchProgress) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(p.describe());
+            return;
+        }
+        if self.mode != ProgressMode::Log {
+            return;
+        }
+        let mut last = self.last_log.lock().unwrap_or_else(|e| e.into_inner());
+        if p.level_done || last.elapsed() >= LOG_EVERY {
+            *last = Instant::now();
+            eprintln!("[{}] {}", duration(self.started.elapsed()), p.describe());
+        }
+    }
+
+    pub fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
     }
 }
 

@@ -16,7 +16,7 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
+use std::sync::{Mutex, mpsc};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -28,7 +28,18 @@ use crate::output::merge::{HISTORIES_DIR, MergeReport, RUNS_DIR, history_part_pa
 use crate::output::parquet_io::write_parquet;
 use crate::run::RunResult;
 use crate::solver::RunStatus;
+use crate::stability::{SearchProgress, Watch};
 use crate::study::{LoadedStudy, RunSpec, design_hash};
+
+/// What a worker tells the collector: a run's progress, or its finished record.
+enum Message {
+    Running(u64, SearchProgress),
+    Done(Result<RunRecord>),
+}
+
+/// The shortest interval between two progress messages of one run (a finished level
+/// is always sent).
+const PROGRESS_EVERY: Duration = Duration::from_millis(500);
 
 #[derive(Debug, Clone)]
 pub struct SweepOptions {
@@ -72,10 +83,11 @@ pub fn run_sweep(
     opts: &SweepOptions,
     stop: &AtomicBool,
 ) -> Result<SweepReport> {
-    run_sweep_with(loaded, specs, opts, stop, |s| crate::run::execute(&s.study, s.seed))
+    run_sweep_with(loaded, specs, opts, stop, |s, watch| crate::run::execute_watched(&s.study, s.seed, watch))
 }
 
-/// [`run_sweep`] with another executor (tests inject failures with it).
+/// [`run_sweep`] with another executor (tests inject failures with it); the executor
+/// gets the run and where to send its progress.
 pub fn run_sweep_with<F>(
     loaded: &LoadedStudy,
     specs: &[RunSpec],
@@ -84,7 +96,7 @@ pub fn run_sweep_with<F>(
     exec: F,
 ) -> Result<SweepReport>
 where
-    F: Fn(&RunSpec) -> Result<RunResult> + Sync,
+    F: Fn(&RunSpec, Watch) -> Result<RunResult> + Sync,
 {
     let out = &opts.out;
     for sub in [RUNS_DIR, HISTORIES_DIR] {
@@ -130,7 +142,7 @@ where
     let next = AtomicUsize::new(0);
     let mut fatal: Option<anyhow::Error> = None;
     std::thread::scope(|scope| {
-        let (tx, rx) = mpsc::channel::<Result<RunRecord>>();
+        let (tx, rx) = mpsc::channel::<Message>();
         for w in 0..workers {
             let tx = tx.clone();
             let (halt, next, exec, schema, meta) = (&halt, &next, &exec, &schema, &meta);
@@ -144,21 +156,29 @@ where
                 let pool = match pool {
                     Ok(p) => p,
                     Err(e) => {
-                        let _ = tx.send(Err(anyhow::anyhow!("cannot start threads: {e}")));
+                        let _ = tx.send(Message::Done(Err(anyhow::anyhow!("cannot start threads: {e}"))));
                         return;
                     }
                 };
                 while !stop.load(Ordering::SeqCst) && !halt.load(Ordering::SeqCst) {
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     let Some(spec) = pending.get(k) else { break };
-                    let rec = run_one(spec, &pool, exec, schema, meta, out);
+                    let last = Mutex::new(Instant::now());
+                    let watch = |p: &SearchProgress| {
+                        let mut last = last.lock().unwrap_or_else(|e| e.into_inner());
+                        if p.level_done || last.elapsed() >= PROGRESS_EVERY {
+                            *last = Instant::now();
+                            let _ = tx.send(Message::Running(spec.run_index, *p));
+                        }
+                    };
+                    let rec = run_one(spec, &pool, exec, &watch, (schema, meta), out);
                     // Halt here, not only in the collector, so this worker does not
                     // take another run before the collector has seen the failure.
                     let failed = rec.as_ref().map_or(true, |r| failure_status(&r.status));
                     if failed && (fail_fast || rec.is_err()) {
                         halt.store(true, Ordering::SeqCst);
                     }
-                    if tx.send(rec).is_err() {
+                    if tx.send(Message::Done(rec)).is_err() {
                         break;
                     }
                 }
@@ -168,7 +188,8 @@ where
         let mut told = false;
         loop {
             match rx.recv_timeout(Duration::from_millis(200)) {
-                Ok(Ok(rec)) => {
+                Ok(Message::Running(run, p)) => progress.running(run, p),
+                Ok(Message::Done(Ok(rec))) => {
                     report.ran += 1;
                     progress.record(&rec);
                     if failure_status(&rec.status) {
@@ -180,7 +201,7 @@ where
                         }
                     }
                 }
-                Ok(Err(e)) => {
+                Ok(Message::Done(Err(e))) => {
                     halt.store(true, Ordering::SeqCst);
                     fatal.get_or_insert(e);
                 }
@@ -213,27 +234,32 @@ fn run_one<F>(
     spec: &RunSpec,
     pool: &rayon::ThreadPool,
     exec: &F,
-    schema: &RowSchema,
-    meta: &[(String, String)],
+    watch: Watch,
+    (schema, meta): (&RowSchema, &[(String, String)]),
     out: &Path,
 ) -> Result<RunRecord>
 where
-    F: Fn(&RunSpec) -> Result<RunResult> + Sync,
+    F: Fn(&RunSpec, Watch) -> Result<RunResult> + Sync,
 {
-    let (outcome, wall) = execute_caught(spec, pool, exec);
+    let (outcome, wall) = execute_caught(spec, pool, exec, watch);
     let rec = row::record(schema, spec, outcome.as_ref(), wall)?;
     write_parts(out, &rec, meta)?;
     Ok(rec)
 }
 
 /// Runs one spec on `pool`: its result, or the error or panic as a [`Failure`], and
-/// the wall seconds it took.
-pub fn execute_caught<F>(spec: &RunSpec, pool: &rayon::ThreadPool, exec: &F) -> (Result<RunResult, Failure>, f64)
+/// the wall seconds it took; `watch` hears its progress.
+pub fn execute_caught<F>(
+    spec: &RunSpec,
+    pool: &rayon::ThreadPool,
+    exec: &F,
+    watch: Watch,
+) -> (Result<RunResult, Failure>, f64)
 where
-    F: Fn(&RunSpec) -> Result<RunResult> + Sync,
+    F: Fn(&RunSpec, Watch) -> Result<RunResult> + Sync,
 {
     let started = Instant::now();
-    let caught = catch_unwind(AssertUnwindSafe(|| pool.install(|| exec(spec))));
+    let caught = catch_unwind(AssertUnwindSafe(|| pool.install(|| exec(spec, watch))));
     let wall = started.elapsed().as_secs_f64();
     let outcome = match caught {
         Ok(Ok(result)) => Ok(result),

@@ -3,8 +3,10 @@
 //! equilibrium at every level.
 
 pub mod failure;
+pub mod progress;
 pub mod search;
 pub mod settings;
 pub mod start;
 
+pub use progress::{SearchProgress, Watch};
 pub use search::{FactorKind, Level, StabilityResult, search};

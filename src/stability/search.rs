@@ -16,6 +16,7 @@
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, StopReason, Verdict};
+use super::progress::{Tracker, Watch};
 use super::settings::{Analysis, LevelStart};
 use super::start;
 use crate::solver::constitutive::Constitutive;
@@ -140,8 +141,12 @@ impl Criterion {
 
 /// Starts from the solver's current state (scaled to f where that applies), relaxes at
 /// factor f and judges the level.
-fn level(solver: &mut Solver, f: f64, c: &Criterion) -> (Level, Verdict, Option<String>) {
+fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Verdict, Option<String>) {
     let started = Instant::now();
+    let judged = c.elastic.is_some();
+    if judged {
+        t.next_level();
+    }
     let start_factor = factor_of(solver, c.kind);
     if c.scaled_start && c.kind == FactorKind::Gravity && c.elastic.is_some() && start_factor > 0.0 {
         start::scale_state(solver, f / start_factor);
@@ -161,7 +166,11 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion) -> (Level, Verdict, Option<
         solver,
         c.max_steps,
         (c.max_steps / 200).max(1),
-        |s| trace.push(delta(s)),
+        |s| {
+            let d = delta(s);
+            trace.push(d);
+            t.report(f, (s.step - step0, s.step), (d, c.threshold), false);
+        },
         // Past the collapse threshold the verdict is in: stop rather than follow the
         // collapse (which only costs time, and can collapse the time step as the debris
         // piles up).
@@ -182,7 +191,12 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion) -> (Level, Verdict, Option<
         };
         (failure::judge(outcome.converged, &trace, c.threshold, c.creep), reason)
     };
-    let (t, s) = crack_counts(solver);
+    if judged {
+        t.judged(f, verdict == Verdict::Stable);
+    }
+    let crest_inelastic = trace.iter().copied().fold(0.0, f64::max);
+    t.report(f, (solver.step - step0, solver.step), (crest_inelastic, c.threshold), true);
+    let (tensile, shear) = crack_counts(solver);
     let n = solver.model.monitors.len();
     let disp: Vec<[f64; 2]> = (0..n).map(|k| solver.monitor_displacement(k)).collect();
     let lvl = Level {
@@ -194,12 +208,12 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion) -> (Level, Verdict, Option<
         stop_reason,
         start_unbalanced_force_ratio: start_ratio,
         unbalanced_force_ratio: outcome.ratio,
-        crest_inelastic: trace.iter().copied().fold(0.0, f64::max),
+        crest_inelastic,
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: solver.kinetic_energy(),
-        cracks_tensile: t,
-        cracks_shear: s,
+        cracks_tensile: tensile,
+        cracks_shear: shear,
         wall_seconds: started.elapsed().as_secs_f64(),
     };
     (lvl, verdict, outcome.divergence.map(|d| d.message))
@@ -208,15 +222,18 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion) -> (Level, Verdict, Option<
 /// Runs the search. On return `solver` holds the first failed state (the failure
 /// mechanism) when there is one, else the last stable state.
 ///
-/// `height` is the slope height H that scales the collapse and creep thresholds.
+/// `height` is the slope height H that scales the collapse and creep thresholds;
+/// `watch` hears the progress (`stability::progress`) every few hundred steps.
 pub fn search(
     solver: &mut Solver,
     kind: FactorKind,
     analysis: &Analysis,
     max_steps: u64,
     height: f64,
+    watch: Watch,
 ) -> StabilityResult {
     let started = Instant::now();
+    let tracker = Tracker::new(watch);
     let mut criterion = Criterion {
         kind,
         elastic: None,
@@ -233,7 +250,7 @@ pub fn search(
     // times faster than the adaptive damping, which overdamps its slow modes.
     solver.model.material_limits = false;
     let level_damping = std::mem::replace(&mut solver.model.damping, analysis.geostatic_damping);
-    let (_, _, diverged) = level(solver, analysis.start, &criterion);
+    let (_, _, diverged) = level(solver, analysis.start, &criterion, &tracker);
     solver.model.damping = level_damping;
     solver.model.material_limits = true;
     if !solver.model.monitors.is_empty() {
@@ -244,7 +261,7 @@ pub fn search(
     let (first, verdict, diverged_first) = match diverged {
         Some(d) => (None, Verdict::Failed, Some(d)),
         None => {
-            let (l, v, d) = level(solver, analysis.start, &criterion);
+            let (l, v, d) = level(solver, analysis.start, &criterion, &tracker);
             (Some(l), v, d)
         }
     };
@@ -306,7 +323,7 @@ pub fn search(
     let mut high = None;
     let mut f = (low + analysis.step).min(analysis.max_factor);
     while high.is_none() {
-        let (lvl, verdict, diverged) = level(solver, f, &criterion);
+        let (lvl, verdict, diverged) = level(solver, f, &criterion, &tracker);
         levels.push(lvl);
         match verdict {
             Verdict::Stable => {
@@ -336,7 +353,7 @@ pub fn search(
     while high - low > analysis.tolerance {
         let mid = 0.5 * (low + high);
         *solver = low_state.clone();
-        let (lvl, verdict, diverged) = level(solver, mid, &criterion);
+        let (lvl, verdict, diverged) = level(solver, mid, &criterion, &tracker);
         levels.push(lvl);
         match verdict {
             Verdict::Stable => {

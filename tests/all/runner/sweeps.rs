@@ -173,7 +173,7 @@ fn a_panicking_run_is_a_row() {
         progress: ProgressMode::Quiet,
     };
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let report = run_sweep_with(&loaded, &specs, &opts, &stop, |spec| match spec.run_index {
+    let report = run_sweep_with(&loaded, &specs, &opts, &stop, |spec, _watch| match spec.run_index {
         1 => panic!("injected failure"),
         3 => anyhow::bail!("injected error"),
         _ => iksph::run::execute(&spec.study, spec.seed),
@@ -187,4 +187,23 @@ fn a_panicking_run_is_a_row() {
     let t = read_parquet(&opts.out.join("runs.parquet")).unwrap().0;
     let Some(ColumnData::Str(status)) = t.column("status") else { panic!() };
     assert_eq!(status.iter().filter(|s| *s == "no_failure").count(), N_RUNS - 2);
+}
+
+/// A single run (no design) shows its search in the log while it runs: every level
+/// with its factor and steps, and the bracket (issue 10 §3: not just "0/1 runs").
+#[test]
+fn a_single_run_logs_its_levels() {
+    let dir = scratch("single-progress");
+    let single = STUDY.split("design:").next().unwrap();
+    let study = write_study(&dir, single);
+    let out = command(&["run", study.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap(), "--threads", "1"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(log.contains("geostatic, F = 1.000:"), "{log}");
+    let levels: Vec<&str> = log.lines().filter(|l| l.contains("] level ")).collect();
+    assert!(levels.len() >= 2, "{log}");
+    assert!(levels[0].contains("level 1, F = 1.000:") && levels[0].contains("done; SF ≥ 1"), "{log}");
+    assert!(levels.iter().all(|l| l.contains(" steps")), "{log}");
 }

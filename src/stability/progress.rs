@@ -1,0 +1,129 @@
+//! What a stability search reports while it runs, for a progress display (the search
+//! itself prints nothing: lower layers know no terminal).
+
+use std::cell::Cell;
+
+/// The state of a running search: sent every few hundred steps of a level and when a
+/// level ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchProgress {
+    /// Levels judged so far, this one included (0: the elastic geostatic relaxation).
+    pub level: usize,
+    /// The level's factor.
+    pub factor: f64,
+    /// Steps of this level so far, and of the whole run.
+    pub level_steps: u64,
+    pub steps: u64,
+    /// The crest's non-elastic displacement and the collapse threshold it is judged
+    /// against (m); both 0 without a crest monitor.
+    pub crest_inelastic: f64,
+    pub threshold: f64,
+    /// The highest stable and the lowest failed factor so far.
+    pub stable: Option<f64>,
+    pub failed: Option<f64>,
+    /// The level has ended (and its verdict is in `stable` / `failed`).
+    pub level_done: bool,
+}
+
+impl SearchProgress {
+    /// One line, e.g. `level 4, F = 2.250: 1200 steps, crest at 12% of collapse; SF in [2, 2.5)`.
+    pub fn describe(&self) -> String {
+        let mut s = match self.level {
+            0 => format!("geostatic, F = {:.3}: {} steps", self.factor, self.level_steps),
+            n => format!("level {n}, F = {:.3}: {} steps", self.factor, self.level_steps),
+        };
+        if self.threshold > 0.0 && self.level > 0 {
+            let pct = 100.0 * self.crest_inelastic / self.threshold;
+            let digits = if pct < 10.0 { 1 } else { 0 };
+            s += &format!(", crest at {pct:.digits$}% of collapse");
+        }
+        if self.level_done {
+            s += ", done";
+        }
+        match (self.stable, self.failed) {
+            (Some(lo), Some(hi)) => s += &format!("; SF in [{lo}, {hi})"),
+            (Some(lo), None) => s += &format!("; SF ≥ {lo}"),
+            (None, Some(hi)) => s += &format!("; SF < {hi}"),
+            (None, None) => {}
+        }
+        s
+    }
+}
+
+/// Where a search sends its progress.
+pub type Watch<'a> = &'a (dyn Fn(&SearchProgress) + Sync);
+
+/// The search's side of the reporting: level count and bracket so far.
+pub(super) struct Tracker<'a> {
+    watch: Watch<'a>,
+    level: Cell<usize>,
+    stable: Cell<Option<f64>>,
+    failed: Cell<Option<f64>>,
+}
+
+impl<'a> Tracker<'a> {
+    pub fn new(watch: Watch<'a>) -> Tracker<'a> {
+        Tracker { watch, level: Cell::new(0), stable: Cell::new(None), failed: Cell::new(None) }
+    }
+
+    /// A judged level begins (the geostatic relaxation is level 0).
+    pub fn next_level(&self) {
+        self.level.set(self.level.get() + 1);
+    }
+
+    /// The level at factor f ended with this verdict.
+    pub fn judged(&self, f: f64, stable: bool) {
+        match stable {
+            true => self.stable.set(Some(self.stable.get().map_or(f, |s| s.max(f)))),
+            false => self.failed.set(Some(self.failed.get().map_or(f, |s| s.min(f)))),
+        }
+    }
+
+    /// Sends the state of the level at factor `factor`.
+    pub fn report(&self, factor: f64, (level_steps, steps): (u64, u64), (crest, threshold): (f64, f64), done: bool) {
+        (self.watch)(&SearchProgress {
+            level: self.level.get(),
+            factor,
+            level_steps,
+            steps,
+            crest_inelastic: crest,
+            threshold,
+            stable: self.stable.get(),
+            failed: self.failed.get(),
+            level_done: done,
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    /// The bracket narrows as levels are judged, and the line says what a user needs:
+    /// level, factor, steps, crest against the threshold, the bracket.
+    #[test]
+    fn tracker_reports_level_and_bracket() {
+        let seen = Mutex::new(Vec::new());
+        let watch = |p: &SearchProgress| seen.lock().unwrap().push(*p);
+        let t = Tracker::new(&watch);
+        t.report(1.0, (500, 500), (0.0, 0.0), true);
+        t.next_level();
+        t.judged(1.0, true);
+        t.next_level();
+        t.report(1.5, (300, 1800), (0.004, 0.16), false);
+        t.judged(1.5, false);
+        t.report(1.5, (900, 2400), (0.2, 0.16), true);
+        t.next_level();
+        t.judged(1.25, true);
+        t.report(1.25, (700, 3100), (0.002, 0.16), true);
+        let seen = seen.into_inner().unwrap();
+        assert_eq!(seen[0].describe(), "geostatic, F = 1.000: 500 steps, done");
+        assert_eq!(seen[1].describe(), "level 2, F = 1.500: 300 steps, crest at 2.5% of collapse; SF ≥ 1");
+        assert_eq!(
+            seen[2].describe(),
+            "level 2, F = 1.500: 900 steps, crest at 125% of collapse, done; SF in [1, 1.5)"
+        );
+        assert_eq!((seen[3].stable, seen[3].failed, seen[3].level), (Some(1.25), Some(1.5), 3));
+    }
+}
