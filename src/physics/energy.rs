@@ -20,4 +20,14 @@ mod tests {
         let rate = super::specific_energy_rate([-p, -p, 0.0, -p], [-0.1, -0.1, 0.0], 2000.0);
         assert!((rate - p * 0.2 / 2000.0).abs() < 1e-9);
     }
+
+    /// Simple shear v = (γ̇ y, 0) under a shear stress τ: ε̇xy = γ̇/2 and the stress
+    /// power is τ γ̇ (a factor 2 wrong on the shear term would give τγ̇/2 or 2τγ̇); the
+    /// normal stresses do no work without normal strain rates.
+    #[test]
+    fn simple_shear_power_is_tau_gamma_dot() {
+        let (tau, gamma_dot, rho) = (3.0e5, 0.04, 2500.0);
+        let rate = super::specific_energy_rate([-1.0e6, -2.0e6, tau, -1.5e6], [0.0, 0.0, 0.5 * gamma_dot], rho);
+        assert!((rate - tau * gamma_dot / rho).abs() < 1e-12 * tau * gamma_dot / rho, "{rate}");
+    }
 }

@@ -117,6 +117,24 @@ mod tests {
         assert!((-3.0 * s[0] - dp.k_c / dp.alpha_phi).abs() < 1e-6);
     }
 
+    /// A return worked by hand for φ = ψ = 30° (associated), where the plane-strain
+    /// matching gives α = tan φ/√(9 + 12 tan²φ) = 1/√39 = 0.1601282 and
+    /// k_c = 3c/√13: c = 100 kPa, K = 100 MPa, G = 60 MPa, trial pure shear τxy = 200 kPa
+    /// at p = 0 (√J2 = 200 kPa). f = 200000 − 83205.03 = 116794.97 Pa;
+    /// Δλ = f/(9Kα² + G) = 116794.97/(23076923 + 60000000) = 1.405865e-3;
+    /// √J2 ← 200000 − GΔλ = 115648.08 Pa; I1 ← −9KαΔλ, so p = 3KαΔλ = 67535.59 Pa.
+    #[test]
+    fn associated_return_worked_by_hand() {
+        let phi = 30f64.to_radians();
+        let dp = DruckerPrager::matched(1.0e5, phi, phi, f64::INFINITY);
+        assert!((dp.alpha_phi - 0.1601282).abs() < 1e-7 && (dp.k_c - 83205.03).abs() < 0.01, "{dp:?}");
+        let (s, dl) = dp.return_map(1.0e8, 6.0e7, [0.0, 0.0, 0.0, 2.0e5]);
+        assert!((dl - 1.405865e-3).abs() < 1e-9, "Δλ = {dl}");
+        assert!((s[3] - 115648.08).abs() < 0.1, "τxy = {}", s[3]);
+        assert!((s[0] - 67535.59).abs() < 0.1, "p = {}", s[0]);
+        assert!(s[1] == 0.0 && s[2] == 0.0);
+    }
+
     #[test]
     fn tension_cutoff_caps_the_mean_stress() {
         let dp = DruckerPrager::matched(1.0e9, 0.0, 0.0, 1.0e5);

@@ -183,11 +183,10 @@ fn marking_radius_is_1_1_dx() {
     assert_eq!(mark(&[f], &xs, &ys, 1.0), [true, false]);
 }
 
-/// 140 000 particles × 300 fissures of the paper's sizes: must be fast. The bound is
-/// loose (shared 2-core machine, unoptimised test build); the release time is reported
-/// by `cargo test --release -- --nocapture`.
+/// 140 000 particles × 300 fissures of the paper's sizes: a paper-size marking marks
+/// some particles and not all, the same way twice.
 #[test]
-fn marking_is_fast() {
+fn marking_at_the_paper_size_is_deterministic() {
     let dx = 509.0 / 400.0;
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for j in 0..350 {
@@ -200,11 +199,8 @@ fn marking_is_fast() {
     let uniform = |min, max| Dist::Random(RandomDist::Uniform { min, max });
     let s = spec(300, uniform(10.0, 40.0), uniform(15.0, 60.0), FissureGenerator::Chacha);
     let f = generate(&s, bbox, 4).unwrap();
-    let t = std::time::Instant::now();
+    // (Its speed is for `iksph bench`, not a timed test: a busy machine is no bug.)
     let m = mark(&f, &x, &y, dx);
-    let elapsed = t.elapsed().as_secs_f64();
-    println!("mark: {} particles x {} fissures: {elapsed:.4} s", x.len(), f.len());
-    assert!(elapsed < 2.0, "{elapsed} s");
     assert!(m.iter().any(|&v| v) && m.iter().any(|&v| !v));
     assert_eq!(m, mark(&f, &x, &y, dx), "deterministic");
 }

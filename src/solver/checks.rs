@@ -74,4 +74,24 @@ mod tests {
             err.message
         );
     }
+
+    /// The density bounds: an intact particle below 0.2 ρ0 or any above 5 ρ0 is a
+    /// divergence naming the ratio; a broken particle (ξ = 0) may spread apart freely.
+    #[test]
+    fn density_outside_its_bounds_is_named() {
+        let mut p = Particles::default();
+        for k in 0..3 {
+            p.push(None, k as f64, 0.0, 1.0, 1000.0, 1e6, 1e6);
+        }
+        p.rho[2] = 0.19 * p.rho0[2];
+        let err = check_particles(&p, 3, 0.0).unwrap_err();
+        assert!(err.message.contains("particle 2") && err.message.contains("outside [0.2, 5]"), "{}", err.message);
+        p.xi[2] = 0.0;
+        assert!(check_particles(&p, 3, 0.0).is_ok(), "a broken particle may thin out");
+        p.rho[0] = 5.01 * p.rho0[0];
+        let err = check_particles(&p, 3, 0.0).unwrap_err();
+        assert!(err.message.contains("particle 0") && err.message.contains("density ratio"), "{}", err.message);
+        p.rho[0] = 4.99 * p.rho0[0];
+        assert!(check_particles(&p, 3, 0.0).is_ok());
+    }
 }
