@@ -36,6 +36,21 @@ fn mie_gruneisen_column_equals_the_linear_one() {
         }
     }
     assert!(worst < 0.01, "σyy differs by {:.3}% of ρgH", 100.0 * worst);
+    // σyy is fixed by equilibrium whatever the EOS, so check the pressure itself: every
+    // particle's p is Eq. 3 at its own ρ and e, and at the bottom Eq. 3's quadratic
+    // Hugoniot term b0η² (a few hundred Pa here) makes it measurably not the linear law.
+    let eos = mg.solver.model.eos;
+    let mut nonlinear = 0.0f64;
+    for i in 0..b.len() {
+        if b.kind[i] != iksph::sph::Kind::Solid {
+            continue;
+        }
+        let want = eos.pressure(b.bulk[i], b.rho[i], b.rho0[i], b.e[i]);
+        assert!((b.p[i] - want).abs() <= 1e-9 * rho_g_h, "particle {i}: p = {} but Eq. 3 gives {want}", b.p[i]);
+        let linear = b.bulk[i] * (b.rho[i] / b.rho0[i] - 1.0);
+        nonlinear = nonlinear.max(b.p[i] - linear);
+    }
+    assert!(nonlinear > 1e-3 * rho_g_h, "p never departs from the linear law (by {nonlinear} Pa)");
 }
 
 /// One or two threads: bit-identical final state.
