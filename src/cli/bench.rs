@@ -28,8 +28,8 @@ pub struct BenchArgs {
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
-    super::init_threads(args.threads)?;
-    let ours = crate::run::bench::plate(args.particles, args.steps)?;
+    let pool = super::thread_pool(args.threads)?;
+    let ours = pool.install(|| crate::run::bench::plate(args.particles, args.steps))?;
     let mut report = json!({ "iksph": ours });
     if args.pysph {
         let peer = run_pysph(&ours, args.steps, args.threads)?;
@@ -45,7 +45,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
         report["speedup_per_step_cpu"] = json!(cpu_ratio);
     }
     if args.specimen {
-        report["specimen"] = crate::run::bench::specimen(args.particles, args.steps)?;
+        report["specimen"] = pool.install(|| crate::run::bench::specimen(args.particles, args.steps))?;
     }
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(ExitCode::SUCCESS)

@@ -94,10 +94,16 @@ pub fn load_and_expand(
 }
 
 /// Builds the global rayon pool with `threads` workers (0: all cores).
-pub fn init_threads(threads: usize) -> anyhow::Result<()> {
+/// The worker pool of a single run or a bench (0 threads: every core). Run the work
+/// with `pool.install`, not beside it: a parallel loop called from outside the pool
+/// hands every pass to a pool thread and waits for it (two futex calls per pass; with
+/// one thread that was a third of a small run's time), while inside a one-thread pool
+/// the loops run inline.
+pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
-        .build_global()
+        .thread_name(|i| format!("iksph-{i}"))
+        .build()
         .map_err(|e| anyhow::anyhow!("could not start {threads} threads: {e}"))
 }
 

@@ -59,9 +59,9 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     if args.shard.is_some() || args.fail_fast {
         eprintln!("note: --shard and --fail-fast apply to designs; this study is a single run");
     }
-    super::init_threads(args.threads)?;
+    let pool = super::thread_pool(args.threads)?;
     let watch = RunWatch::start(ProgressMode::auto(args.quiet));
-    let result = crate::run::execute_watched(&spec.study, spec.seed, &|p| watch.update(p));
+    let result = pool.install(|| crate::run::execute_watched(&spec.study, spec.seed, &|p| watch.update(p)));
     watch.finish();
     let result = result?;
     let meta = provenance::study_provenance(&loaded.source, &study::design_hash(loaded), &loaded.overrides);
