@@ -12,6 +12,7 @@ mod crack_tip;
 mod elastic;
 mod fracture;
 mod fracture_coupling;
+mod hard_cases;
 mod heterogeneity;
 mod joints;
 mod queries;

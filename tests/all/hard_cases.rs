@@ -1,0 +1,109 @@
+//! Cases that break solvers (issue 14 §2): each ends with a meaningful status and a
+//! finite state in which no particle has gone through the base. The vertical cut
+//! (H = 10 m, c = 100 kPa, φ = 0; N = γH·SF/c, reference 3.78) runs at 10 particles per
+//! height unless said otherwise: at that spacing it gives N = 4.35 (SF 2.22), the
+//! figure the cases below are held against.
+
+use crate::common::run_study;
+use iksph::run::RunResult;
+use iksph::sph::Kind;
+
+const CUT: &str = "studies/validation/vertical_cut.yaml";
+const SLOPE: &str = "studies/paper/simple_slope.yaml";
+/// γH/c of the vertical cut: N = SF·γH/c.
+const GAMMA_H_OVER_C: f64 = 2000.0 * 9.81 * 10.0 / 1.0e5;
+
+/// Every solid particle finite and above the base's wall layers (y = 0 is the base;
+/// half a spacing of overlap allowed); returns the SF.
+fn check_state(r: &RunResult, dx: f64) -> Option<f64> {
+    let p = &r.solver.model.particles;
+    for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid) {
+        let finite = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.p[i], p.txx[i], p.tyy[i], p.txy[i]];
+        assert!(finite.iter().all(|v| v.is_finite()), "particle {i} not finite: {finite:?}");
+        assert!(p.y[i] > -0.5 * dx, "particle {i} went through the base: y = {}", p.y[i]);
+    }
+    r.stability.as_ref().and_then(|s| s.sf)
+}
+
+/// Nearly incompressible (ν = 0.49, bulk modulus 25× the shear modulus, a time step
+/// 2.6× shorter): the user sees the same answer as at ν = 0.3, within 10%.
+#[test]
+fn nearly_incompressible_cut_gives_the_same_answer() {
+    let r = run_study(CUT, &["scene.spacing=1.0", "material.poisson_ratio=0.49"]);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let n = check_state(&r, 1.0).unwrap() * GAMMA_H_OVER_C;
+    assert!((n / 4.35 - 1.0).abs() < 0.10, "N = {n:.2} at ν = 0.49 (4.35 at ν = 0.3)");
+}
+
+/// The largest time step a study may ask for (CFL 1, four times the default) stays
+/// stable and gives the same SF within 5%; CFL 2 is refused before anything runs.
+#[test]
+fn time_step_at_the_cfl_limit_is_stable_and_beyond_it_refused() {
+    let r = run_study(CUT, &["scene.spacing=1.0", "numerics.cfl=1.0"]);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let n = check_state(&r, 1.0).unwrap() * GAMMA_H_OVER_C;
+    assert!((n / 4.35 - 1.0).abs() < 0.05, "N = {n:.2} at CFL 1");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let err = iksph::study::load_study(&root.join(CUT), &["numerics.cfl=2.0".to_string()]).unwrap_err().to_string();
+    assert!(err.contains("numerics.cfl") && err.contains("0 < C ≤ 1"), "{err}");
+}
+
+/// Eight particles per height: coarse, still an answer, on the safe side of the
+/// reference (SPH overestimates N at coarse spacing: 4.35 / 4.11 / 3.92 at 10 / 20 / 40).
+#[test]
+fn very_coarse_cut_still_answers() {
+    let r = run_study(CUT, &["scene.spacing=1.25"]);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let n = check_state(&r, 1.25).unwrap() * GAMMA_H_OVER_C;
+    assert!(n > 3.78 && n < 5.0, "N = {n:.2} at H/8");
+}
+
+/// A cohesionless vertical cut (c = 0, φ = 30°) cannot stand: `unstable_at_start`,
+/// with its bound, not a diverged or hanging run.
+#[test]
+fn cohesionless_vertical_cut_is_unstable_at_start() {
+    let r = run_study(CUT, &["scene.spacing=1.0", "material.cohesion=0.0", "material.friction_angle=30.0"]);
+    assert_eq!(r.status(), "unstable_at_start", "{}", r.outcome.message());
+    check_state(&r, 1.0);
+    assert_eq!(r.stability.as_ref().and_then(|s| s.sf_high), Some(1.0));
+}
+
+/// A very strong slope (β = 45°, φ = 30°, c = 10 MPa, so SF in the thousands) at
+/// gravity factors 50–60: `no_failure` at max_factor, the state finite.
+#[test]
+fn strong_slope_at_gravity_factor_50_does_not_fail() {
+    let r = run_study(
+        CUT,
+        &[
+            "scene.spacing=1.0",
+            "scene.angle=45.0",
+            "material.friction_angle=30.0",
+            "material.cohesion=1.0e7",
+            "analysis.start=50.0",
+            "analysis.max_factor=60",
+        ],
+    );
+    assert_eq!(r.status(), "no_failure", "{}", r.outcome.message());
+    assert_eq!(check_state(&r, 1.0), Some(60.0));
+}
+
+/// Brittle rock with no tensile strength, and very heterogeneous rock (Weibull m = 1.5,
+/// weakest particles a few per cent of the mean): they crack at once, and say so
+/// (`unstable_at_start`, cracks counted), with a finite state.
+#[test]
+fn brittle_rock_without_tension_or_very_heterogeneous_cracks_and_says_so() {
+    let weak = [
+        vec!["scene.spacing=1.0", "material.tensile_strength=0.0"],
+        vec![
+            "scene.spacing=1.0",
+            "heterogeneity={weibull_m: 1.5, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean}",
+        ],
+    ];
+    for sets in weak {
+        let r = run_study(SLOPE, &sets);
+        assert!(matches!(r.status().as_str(), "unstable_at_start" | "ok"), "{sets:?}: {}", r.status());
+        check_state(&r, 1.0);
+        let s = r.stability.as_ref().unwrap();
+        assert!(s.cracks_tensile + s.cracks_shear > 0, "{sets:?}: no cracks");
+    }
+}
