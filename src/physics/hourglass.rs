@@ -20,7 +20,7 @@
 //! spring. Reference positions are the particles' `x_ref`, `y_ref` (the initial ones).
 
 use super::stress_rate::VelocityGradient;
-use crate::sph::{Kernel, Particles};
+use crate::sph::{Kernel, NeighbourList, Particles};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HourglassControl {
@@ -51,23 +51,66 @@ impl HourglassControl {
     #[inline]
     pub fn pair_force(&self, i: Side, j: Side, x_ij: [f64; 2], big_x_ij: [f64; 2], w0: f64) -> [f64; 2] {
         let big2 = big_x_ij[0] * big_x_ij[0] + big_x_ij[1] * big_x_ij[1];
-        let r = (x_ij[0] * x_ij[0] + x_ij[1] * x_ij[1]).sqrt();
-        if w0 <= 0.0 || big2 <= 0.0 || r <= 0.0 {
-            return [0.0; 2];
-        }
-        let (fi, fj) = (i.f, j.f);
-        let sxx = fi.xx + fj.xx;
-        let sxy = fi.xy + fj.xy;
-        let syx = fi.yx + fj.yx;
-        let syy = fi.yy + fj.yy;
-        let ex = sxx * big_x_ij[0] + sxy * big_x_ij[1] - 2.0 * x_ij[0];
-        let ey = syx * big_x_ij[0] + syy * big_x_ij[1] - 2.0 * x_ij[1];
-        let (nx, ny) = (x_ij[0] / r, x_ij[1] / r);
-        let delta = ex * nx + ey * ny;
-        let e = 0.5 * (i.youngs + j.youngs);
-        let scale = -0.5 * self.alpha * (i.volume * j.volume) * w0 * e / big2 * delta;
-        [scale * nx, scale * ny]
+        let coefficient = self.coefficient(i.volume * j.volume, 0.5 * (i.youngs + j.youngs), w0, big2);
+        pair_force_with(coefficient, (i.f, j.f), x_ij, big_x_ij)
     }
+
+    /// The reference configuration's part of the pair force, −(α/2) V_i V_j W(|X_ij|)
+    /// E_ij/|X_ij|² (0 outside the support): constant while the pair exists.
+    #[inline]
+    fn coefficient(&self, volumes: f64, e: f64, w0: f64, big2: f64) -> f64 {
+        if w0 <= 0.0 || big2 <= 0.0 { 0.0 } else { -0.5 * self.alpha * volumes * w0 * e / big2 }
+    }
+
+    /// The reference part of every stored pair of `nl` (parallel to `nl.indices`),
+    /// computed once per neighbour-list build: the kernel at the reference separation,
+    /// the volumes and moduli do not change during a run, and were a fifth of a plate
+    /// step recomputed per pair.
+    pub fn reference_pairs(&self, p: &Particles, kernel: &Kernel, nl: &NeighbourList) -> Vec<f64> {
+        let support = kernel.support();
+        crate::sph::reduce::map_particles(p.len(), |i| {
+            (nl.offsets[i]..nl.offsets[i + 1])
+                .map(|k| {
+                    let j = nl.indices[k] as usize;
+                    let big = [p.x_ref[j] - p.x_ref[i], p.y_ref[j] - p.y_ref[i]];
+                    let big2 = big[0] * big[0] + big[1] * big[1];
+                    let r0 = big2.sqrt();
+                    if r0 >= support {
+                        return 0.0;
+                    }
+                    let (vi, vj) = (p.mass[i] / p.rho0[i], p.mass[j] / p.rho0[j]);
+                    let e = 0.5 * (youngs_modulus(p.bulk[i], p.shear[i]) + youngs_modulus(p.bulk[j], p.shear[j]));
+                    self.coefficient(vi * vj, e, kernel.w(r0), big2)
+                })
+                .collect::<Vec<f64>>()
+        })
+        .concat()
+    }
+}
+
+/// The pair force from its reference coefficient (`HourglassControl::reference_pairs`),
+/// the two deformation gradients, x_ij = x_j − x_i and X_ij = X_j − X_i.
+#[inline]
+pub fn pair_force_with(
+    coefficient: f64,
+    (fi, fj): (&VelocityGradient, &VelocityGradient),
+    x_ij: [f64; 2],
+    big_x_ij: [f64; 2],
+) -> [f64; 2] {
+    let r = (x_ij[0] * x_ij[0] + x_ij[1] * x_ij[1]).sqrt();
+    if coefficient == 0.0 || r <= 0.0 {
+        return [0.0; 2];
+    }
+    let sxx = fi.xx + fj.xx;
+    let sxy = fi.xy + fj.xy;
+    let syx = fi.yx + fj.yx;
+    let syy = fi.yy + fj.yy;
+    let ex = sxx * big_x_ij[0] + sxy * big_x_ij[1] - 2.0 * x_ij[0];
+    let ey = syx * big_x_ij[0] + syy * big_x_ij[1] - 2.0 * x_ij[1];
+    let (nx, ny) = (x_ij[0] / r, x_ij[1] / r);
+    let delta = ex * nx + ey * ny;
+    let scale = coefficient * delta;
+    [scale * nx, scale * ny]
 }
 
 /// Accumulates F_i = A·M⁻¹: `add` one neighbour with current x_i − x_j, reference
@@ -93,24 +136,12 @@ impl DeformationGradient {
 
 impl HourglassControl {
     /// The acceleration of solid i from solid j: `fs` are the deformation gradients of
-    /// `deformation_gradient`, one per particle.
+    /// `deformation_gradient`, one per particle, `coefficient` the pair's entry of
+    /// `reference_pairs`.
     #[inline]
-    pub fn pair_acceleration(
-        &self,
-        p: &Particles,
-        kernel: &Kernel,
-        fs: &[VelocityGradient],
-        i: usize,
-        j: usize,
-    ) -> [f64; 2] {
+    pub fn pair_acceleration(p: &Particles, fs: &[VelocityGradient], coefficient: f64, i: usize, j: usize) -> [f64; 2] {
         let big = [p.x_ref[j] - p.x_ref[i], p.y_ref[j] - p.y_ref[i]];
-        let r0 = (big[0] * big[0] + big[1] * big[1]).sqrt();
-        if r0 >= kernel.support() {
-            return [0.0; 2];
-        }
-        let side =
-            |k: usize| Side { f: &fs[k], volume: p.mass[k] / p.rho0[k], youngs: youngs_modulus(p.bulk[k], p.shear[k]) };
-        let f = self.pair_force(side(i), side(j), [p.x[j] - p.x[i], p.y[j] - p.y[i]], big, kernel.w(r0));
+        let f = pair_force_with(coefficient, (&fs[i], &fs[j]), [p.x[j] - p.x[i], p.y[j] - p.y[i]], big);
         [f[0] / p.mass[i], f[1] / p.mass[i]]
     }
 }

@@ -29,6 +29,9 @@ pub struct Solver {
     pub nl: NeighbourList,
     /// Pair flags parallel to `nl.indices`: cut by a fissure (empty without fissures).
     cuts: Vec<bool>,
+    /// The hourglass control's reference coefficient of every stored pair (empty
+    /// without it), rebuilt with the neighbour list.
+    hourglass: Vec<f64>,
     near_fissures: Vec<Vec<u32>>,
     /// The nonlocal strength's averaging neighbours (only when asked for).
     nonlocal: Option<NonlocalNeighbours>,
@@ -88,6 +91,7 @@ impl Solver {
             cuts::pair_cuts(&nl, &model.particles, &near_fissures, &model.fissures)
         };
         let nonlocal = NonlocalNeighbours::of(&model, effects.nonlocal_length(), skin);
+        let hourglass = model.hourglass.map_or(Vec::new(), |h| h.reference_pairs(&model.particles, &model.kernel, &nl));
         if let Some(jc) = &mut model.joints {
             // The particles were just reordered: no earlier history applies.
             jc.state = Default::default();
@@ -99,6 +103,7 @@ impl Solver {
             effects,
             nl,
             cuts,
+            hourglass,
             near_fissures,
             time: 0.0,
             step: 0,
@@ -124,7 +129,8 @@ impl Solver {
 
     /// The loops' view of the current state.
     fn pass(&self) -> Pass<'_> {
-        Pass { model: &self.model, effects: &self.effects, nl: &self.nl, cuts: &self.cuts, dt: self.dt }
+        let (cuts, hourglass) = (&self.cuts, &self.hourglass);
+        Pass { model: &self.model, effects: &self.effects, nl: &self.nl, cuts, hourglass, dt: self.dt }
     }
 
     /// Wall stress and pass B's inputs, then pass B.
@@ -162,6 +168,9 @@ impl Solver {
             }
             if let Some(n) = &mut self.nonlocal {
                 n.rebuild(&self.model);
+            }
+            if let Some(h) = self.model.hourglass {
+                self.hourglass = h.reference_pairs(&self.model.particles, &self.model.kernel, &self.nl);
             }
         }
         rebuilt

@@ -23,6 +23,9 @@ pub struct Pass<'a> {
     pub nl: &'a NeighbourList,
     /// Pair flags parallel to `nl.indices`: cut by a fissure (empty without fissures).
     pub cuts: &'a [bool],
+    /// The hourglass control's reference coefficients parallel to `nl.indices`
+    /// (`HourglassControl::reference_pairs`; empty without it).
+    pub hourglass: &'a [f64],
     /// The current time step.
     pub dt: f64,
 }
@@ -176,7 +179,8 @@ impl Pass<'_> {
     fn force_context<'a>(&'a self, inputs: &'a PairInputs, sound_speed: &'a [f64]) -> ForceContext<'a> {
         let (p, kernel, slip) = (&self.model.particles, self.model.kernel, &self.model.slip_velocity[..]);
         let (joints, fissures) = (self.model.joints.as_ref(), &self.model.fissures[..]);
-        ForceContext { p, kernel, inputs, sound_speed, slip, cuts: self.cuts, dt: self.dt, joints, fissures }
+        let hourglass = self.hourglass;
+        ForceContext { p, kernel, inputs, sound_speed, slip, cuts: self.cuts, hourglass, dt: self.dt, joints, fissures }
     }
 
     /// Total force (per unit thickness) that the wall particles selected by `select`
@@ -238,7 +242,7 @@ pub fn prepare(model: &mut Model, effects: &Effects, nl: &NeighbourList, cuts: &
         let g = model.gravity_vector();
         walls::extrapolate(&mut model.particles, &mut model.slip_velocity, &model.kernel, g, nl);
     }
-    Pass { model, effects, nl, cuts, dt: 0.0 }.pair_inputs()
+    Pass { model, effects, nl, cuts, hourglass: &[], dt: 0.0 }.pair_inputs()
 }
 
 #[cfg(test)]

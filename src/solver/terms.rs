@@ -4,6 +4,7 @@
 
 use super::effects::{PairTerm, RateTerm};
 use crate::physics::fracture::{self, PairMode};
+use crate::physics::hourglass::HourglassControl;
 use crate::physics::joint_contact::JointContact;
 use crate::physics::kernel_correction::CorrectedSums;
 use crate::physics::stress_rate::{self, VelocityGradient};
@@ -106,6 +107,8 @@ pub struct ForceContext<'a> {
     pub slip: &'a [[f64; 2]],
     /// Fissure cut flags parallel to the neighbour list (empty without fissures).
     pub cuts: &'a [bool],
+    /// The hourglass control's reference coefficients parallel to the neighbour list.
+    pub hourglass: &'a [f64],
     /// The current time step (0 before the first).
     pub dt: f64,
     /// The joint contact with its shear history (`None` when off) and the fissures whose
@@ -187,8 +190,8 @@ impl PairTerm {
                 let (ci, cj) = (&c.inputs.correction[i], &c.inputs.correction[j]);
                 momentum::corrected_stress_acceleration(p.mass[j], (si, ci), (sj, cj), q.gx, q.gy)
             }
-            (PairTerm::Hourglass(hg), PairMode::Full) if p.kind[j] == Kind::Solid => {
-                hg.pair_acceleration(p, &c.kernel, &c.inputs.deformation, i, j)
+            (PairTerm::Hourglass(_), PairMode::Full) if p.kind[j] == Kind::Solid => {
+                HourglassControl::pair_acceleration(p, &c.inputs.deformation, c.hourglass[q.k], i, j)
             }
             (PairTerm::JointContact(v), PairMode::Contact) if c.joint_pair(q) => {
                 let Some(jc) = c.joints else { return };
