@@ -142,3 +142,29 @@ fn old_failure_keys_name_their_replacement() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("analysis.creep_displacement") && err.contains("out of range"), "{err}");
 }
+
+/// A cohesionless slope steeper than φ (45° against φ = 35°) cannot stand: under gravity
+/// increase it is `unstable_at_start` (the counterpart of the flatter slope above), and
+/// strength reduction finds the infinite-slope answer SF = tan φ / tan β = 0.700: the
+/// bracket must hold it within 5% (tan(φ/F) in place of tan φ / F would give 0.75–0.8).
+#[test]
+fn cohesionless_slope_steeper_than_phi_fails_at_tan_phi_over_tan_beta() {
+    let base =
+        [COARSE, "scene.angle=45", "material.cohesion=0", "material.friction_angle=35", "material.dilation_angle=0"];
+    let gi = run_study("studies/validation/slope_60.yaml", &base);
+    assert_eq!(gi.status(), "unstable_at_start", "{}", gi.outcome.message());
+    let mut sr_sets = base.to_vec();
+    sr_sets.extend([
+        "analysis.method=strength_reduction",
+        "analysis.start=0.4",
+        "analysis.step=0.2",
+        "analysis.tolerance=0.05",
+        "analysis.max_factor=2",
+    ]);
+    let sr = run_study("studies/validation/slope_60.yaml", &sr_sets);
+    assert_eq!(sr.status(), "ok", "{}", sr.outcome.message());
+    let s = sr.stability.as_ref().unwrap();
+    let (low, high) = (s.sf_low.unwrap(), s.sf_high.unwrap());
+    let exact = 35f64.to_radians().tan() / 45f64.to_radians().tan();
+    assert!(low <= 1.05 * exact && high >= 0.95 * exact, "bracket [{low}, {high}] against {exact:.3}");
+}
