@@ -30,7 +30,7 @@ design:
 const TIMING: &[&str] = &["wall_seconds"];
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("slurm").join(name);
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("slurm-{}", std::process::id())).join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d

@@ -40,9 +40,18 @@ design:
 ";
 const N_RUNS: usize = 8;
 
+/// The same study with 32 runs, for the tests that interrupt a sweep part way: they
+/// stop it once 1 or 2 runs are done, and with 30 more to go no machine finishes the
+/// sweep between that check and the signal (with 8, a fast one could).
+fn long_study() -> String {
+    STUDY.replace("  replicates: 2\n", "  replicates: 8\n")
+}
+const N_LONG: usize = 32;
+
 /// A fresh folder for one test under the target's scratch space.
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("runner").join(name);
+    // The process id keeps two test processes on one target folder apart.
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("runner-{}", std::process::id())).join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -102,23 +111,36 @@ fn parts(dir: &Path) -> usize {
     })
 }
 
+/// An uninterrupted sweep of `text` in `dir`.
+fn uninterrupted(name: &str, text: &str) -> PathBuf {
+    let dir = scratch(name);
+    let study = write_study(&dir, text);
+    let out = dir.join("out");
+    ok(&["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet"]);
+    out
+}
+
 /// The uninterrupted sweep every other one is compared with, run once.
 fn reference() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let dir = scratch("reference");
-        let study = write_study(&dir, STUDY);
-        let out = dir.join("out");
-        ok(&["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet"]);
-        out
-    })
+    DIR.get_or_init(|| uninterrupted("reference", STUDY))
+}
+
+/// The same for `long_study`.
+fn long_reference() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| uninterrupted("reference-long", &long_study()))
 }
 
 fn assert_same_runs(dir: &Path) {
-    let (want, got) = (table(&reference().join("runs.parquet")), table(&dir.join("runs.parquet")));
-    assert_eq!(want.n_rows(), N_RUNS);
+    assert_same_as(reference(), dir, N_RUNS);
+}
+
+fn assert_same_as(reference: &Path, dir: &Path, n: usize) {
+    let (want, got) = (table(&reference.join("runs.parquet")), table(&dir.join("runs.parquet")));
+    assert_eq!(want.n_rows(), n);
     assert!(want.bit_eq(&got), "runs.parquet differs:\n{want:?}\n{got:?}");
-    let (want, got) = (table(&reference().join("histories.parquet")), table(&dir.join("histories.parquet")));
+    let (want, got) = (table(&reference.join("histories.parquet")), table(&dir.join("histories.parquet")));
     assert!(want.bit_eq(&got), "histories.parquet differs");
 }
 

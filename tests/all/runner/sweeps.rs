@@ -30,7 +30,7 @@ fn expand_lists_every_run_with_common_random_numbers() {
 #[test]
 fn a_sweep_killed_part_way_resumes_to_the_same_table() {
     let dir = scratch("killed");
-    let study = write_study(&dir, STUDY);
+    let study = write_study(&dir, &long_study());
     let out = dir.join("out");
     let args = ["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet"];
     let mut child = command(&args).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
@@ -38,18 +38,18 @@ fn a_sweep_killed_part_way_resumes_to_the_same_table() {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     let done = parts(&out);
-    assert!((2..N_RUNS).contains(&done), "{done} parts when killed");
+    assert!((2..N_LONG).contains(&done), "{done} parts when killed");
     assert!(!out.join("runs.parquet").exists());
     let o = ok(&["run", s(&study), "--out", s(&out), "--threads", "1"]);
     let log = String::from_utf8_lossy(&o.stderr);
     assert!(log.contains(&format!("{done} already done")), "{log}");
-    assert_same_runs(&out);
+    assert_same_as(long_reference(), &out, N_LONG);
 }
 
 #[test]
 fn ctrl_c_stops_cleanly_and_keeps_finished_runs() {
     let dir = scratch("ctrl_c");
-    let study = write_study(&dir, STUDY);
+    let study = write_study(&dir, &long_study());
     let out = dir.join("out");
     let args = ["run", s(&study), "--out", s(&out), "--threads", "1"];
     let mut child = command(&args).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
@@ -60,12 +60,12 @@ fn ctrl_c_stops_cleanly_and_keeps_finished_runs() {
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
     assert!(String::from_utf8_lossy(&o.stderr).contains("interrupted"));
     let done = parts(&out);
-    assert!((1..N_RUNS).contains(&done), "{done}");
+    assert!((1..N_LONG).contains(&done), "{done}");
     let stray =
         std::fs::read_dir(out.join("runs")).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().starts_with('.'));
     assert!(!stray, "no temporary files are left");
     ok(&["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet"]);
-    assert_same_runs(&out);
+    assert_same_as(long_reference(), &out, N_LONG);
 }
 
 #[test]
