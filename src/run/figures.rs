@@ -55,7 +55,9 @@ pub fn compute(study: &Study, solver: &Solver, history: &History, body: &Body) -
                 f.insert("energy_final".into(), json!(e.last()));
                 f.insert("energy_drift_max".into(), json!(drift));
             }
-            f.insert("intact".into(), json!(plate_intact(solver)));
+            let stretch = max_bond_stretch(solver);
+            f.insert("max_bond_stretch".into(), json!(stretch));
+            f.insert("intact".into(), json!(stretch < INTACT_STRETCH));
         }
         Scene::Specimen(sp) => {
             // Peak and final stress in the loading sense (a tensile peak is positive).
@@ -124,19 +126,28 @@ fn column(study: &Study, solver: &Solver, body: &Body, f: &mut Map<String, Value
     f.insert("szz_over_syy".into(), json!(szz_ratio_num / syy2));
 }
 
-/// The plate is intact when no solid particle has left the plate's thickness band by
-/// more than a plate thickness beyond its own rigid motion (a broken plate sheds
-/// particles). Measured as: every solid particle stays within 2h of a neighbour.
-fn plate_intact(solver: &Solver) -> bool {
+/// The largest stretch |x_ij|/|X_ij| of the plate's lattice bonds: every pair of solid
+/// particles that started one spacing apart. A bending plate stretches its outer fibres
+/// by a few per cent; a crack or a snapped plate opens some bond far wider (the old test,
+/// "every particle has a neighbour within 2h", passed a plate broken in two). The plate
+/// counts as intact below `INTACT_STRETCH`.
+fn max_bond_stretch(solver: &Solver) -> f64 {
     let p = &solver.model.particles;
-    let reach2 = (2.0 * solver.model.kernel.h).powi(2);
-    (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).all(|i| {
-        solver.nl.of(i).iter().any(|&j| {
-            let j = j as usize;
-            (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2) < reach2
+    let dx = solver.model.dx;
+    let bonds = crate::sph::NeighbourList::build(&p.x_ref, &p.y_ref, 1.01 * dx, 0.0);
+    (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Solid)
+        .flat_map(|i| bonds.of(i).iter().map(move |&j| (i, j as usize)))
+        .filter(|&(_, j)| p.kind[j] == Kind::Solid)
+        .map(|(i, j)| {
+            let now = (p.x[i] - p.x[j]).hypot(p.y[i] - p.y[j]);
+            now / (p.x_ref[i] - p.x_ref[j]).hypot(p.y_ref[i] - p.y_ref[j])
         })
-    })
+        .fold(0.0, f64::max)
 }
+
+/// Bond stretch below which the plate is intact (`max_bond_stretch`).
+pub const INTACT_STRETCH: f64 = 1.5;
 
 /// Mean period from the zero crossings of a signal (linear interpolation between
 /// samples): 2·(t_last − t_first)/(crossings − 1). None with fewer than 3 crossings.

@@ -83,6 +83,8 @@ fn oscillating_plate_period() {
     assert!(figure(&r, "periods_observed") >= 2.0);
     assert!((period - 0.254).abs() < 0.05 * 0.254, "period {period:.4} s vs 0.254 s ± 5%");
     assert_eq!(r.figures["intact"], serde_json::Value::Bool(true));
+    let stretch = figure(&r, "max_bond_stretch");
+    assert!(stretch > 1.0 && stretch < 1.1, "largest lattice-bond stretch {stretch}: bending, not breaking");
     let drift = figure(&r, "energy_drift_max");
     assert!(drift.abs() < 0.25, "energy drift {drift}");
 }
