@@ -93,7 +93,6 @@ pub fn load_and_expand(
     Some((loaded, specs))
 }
 
-/// Builds the global rayon pool with `threads` workers (0: all cores).
 /// The worker pool of a single run or a bench (0 threads: every core). Run the work
 /// with `pool.install`, not beside it: a parallel loop called from outside the pool
 /// hands every pass to a pool thread and waits for it (two futex calls per pass; with

@@ -45,6 +45,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let Some((loaded, specs)) = super::load_and_expand(&args.study, &args.set) else {
         return Ok(ExitCode::from(2));
     };
+    if !args.quiet {
+        for note in resolution_notes(&specs) {
+            eprintln!("{note}");
+        }
+    }
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("outputs").join(&loaded.study.name));
     std::fs::create_dir_all(&out).with_context(|| format!("creating the output folder {}", out.display()))?;
     if loaded.study.design.is_some() {
@@ -81,6 +86,36 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     } else {
         ExitCode::from(1)
     })
+}
+
+/// Fewer particles per slope height than this earn a note.
+pub const RECOMMENDED_PER_HEIGHT: f64 = 20.0;
+
+/// A note for every distinct slope resolution of the runs coarser than
+/// [`RECOMMENDED_PER_HEIGHT`] particles per height, with what that costs in accuracy
+/// (README, "Cost of a safety factor": the SF converges from above with refinement).
+pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
+    let mut seen: Vec<(f64, f64)> = Vec::new();
+    let mut notes = Vec::new();
+    for spec in specs {
+        let crate::study::schema::Scene::Slope(slope) = &spec.study.scene else { continue };
+        let Some(height) = slope.height else { continue };
+        let per_height = height / slope.spacing;
+        if per_height >= RECOMMENDED_PER_HEIGHT || seen.contains(&(height, slope.spacing)) {
+            continue;
+        }
+        seen.push((height, slope.spacing));
+        notes.push(format!(
+            "note: scene.spacing = {} m gives {per_height:.0} particles per slope height (H = {height} m); \
+             the safety factor still moves with the spacing there: the vertical cut's is +15% / +9% / +4% \
+             off its reference at 10 / 20 / 40 per height, a brittle slope's moved 27% from 16 to 32 per \
+             height (README, \"Cost of a safety factor\"); scene.spacing ≤ {:.3} m gives \
+             {RECOMMENDED_PER_HEIGHT:.0} per height",
+            slope.spacing,
+            height / RECOMMENDED_PER_HEIGHT
+        ));
+    }
+    notes
 }
 
 /// The shard from `--shard`, else from the SLURM array variables, else everything.
@@ -154,4 +189,25 @@ fn sweep(args: &RunArgs, loaded: &LoadedStudy, specs: &[RunSpec], out: PathBuf) 
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn specs(sets: &[&str]) -> Vec<RunSpec> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/validation/vertical_cut.yaml");
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        study::expand(&study::load_study(&path, &sets).unwrap()).unwrap()
+    }
+
+    /// A slope coarser than 20 particles per height gets one note saying what that costs
+    /// and which spacing reaches 20; the shipped 20 per height gets none.
+    #[test]
+    fn coarse_slopes_get_a_resolution_note() {
+        let notes = resolution_notes(&specs(&["scene.spacing=1.0"]));
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert!(notes[0].contains("10 particles per slope height") && notes[0].contains("≤ 0.500 m"), "{}", notes[0]);
+        assert!(resolution_notes(&specs(&[])).is_empty());
+    }
 }
