@@ -40,7 +40,6 @@ analysis:
   step: 0.5
   tolerance: 0.02
   max_factor: 20.0
-  failure_displacement: 0.2
 numerics:
   artificial_stress: 0.0
   damping: adaptive

@@ -20,3 +20,4 @@ mod quickstart;
 mod runner;
 mod slope;
 mod slurm;
+mod studies;
