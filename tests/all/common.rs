@@ -3,7 +3,10 @@
 
 use iksph::run::{RunResult, execute};
 use iksph::study::{expand, load_study};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+pub const BIN: &str = env!("CARGO_BIN_EXE_iksph");
 
 /// Loads a shipped study with overrides, checks it is one run, and runs it.
 pub fn run_study(path: &str, overrides: &[&str]) -> RunResult {
@@ -22,4 +25,46 @@ pub fn figure(r: &RunResult, name: &str) -> f64 {
 /// Runs `f` on a rayon pool of `threads` workers.
 pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(f)
+}
+
+/// A fresh, empty folder `name` (it may hold a `/`) under the target's scratch space;
+/// the process id keeps two test processes on one target folder apart.
+pub fn scratch(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("iksph-{}", std::process::id())).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `c` without the variables of an enclosing SLURM job (they would shard a sweep).
+pub fn without_slurm(mut c: Command) -> Command {
+    for k in ["SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "SLURM_CPUS_PER_TASK"] {
+        c.env_remove(k);
+    }
+    c
+}
+
+/// `iksph ARGS`, outside any SLURM job.
+pub fn command(args: &[&str]) -> Command {
+    let mut c = without_slurm(Command::new(BIN));
+    c.args(args);
+    c
+}
+
+pub fn iksph(args: &[&str]) -> Output {
+    command(args).output().unwrap()
+}
+
+/// A finished command's status and output, for an assertion message.
+pub fn text(o: &Output) -> String {
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+pub fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
 }

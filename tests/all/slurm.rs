@@ -3,11 +3,10 @@
 //! also what `tests/slurm/run.sh` uses after a real SLURM ran the scripts
 //! (`cluster_folder_equals_local_folder`, ignored unless that script runs it).
 
+use crate::common::{command, iksph, s, scratch, text, without_slurm};
 use iksph::output::parquet_io::read_parquet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const BIN: &str = env!("CARGO_BIN_EXE_iksph");
+use std::process::Command;
 
 /// 2 cases × 3 replicates = 6 runs of a tiny elastic column with two random fissures
 /// and a gravity-increase search capped at 2 (status `no_failure`, sf = 2), ~0.1 s each.
@@ -28,38 +27,6 @@ design:
 
 /// The columns that hold wall-clock time, which no rerun reproduces.
 const TIMING: &[&str] = &["wall_seconds"];
-
-fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("slurm-{}", std::process::id())).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-/// A command without the variables of an enclosing SLURM job.
-fn clean(mut c: Command) -> Command {
-    for k in ["SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "SLURM_CPUS_PER_TASK"] {
-        c.env_remove(k);
-    }
-    c
-}
-
-fn iksph(args: &[&str]) -> Output {
-    clean(Command::new(BIN)).args(args).output().unwrap()
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// `runs.parquet` and `histories.parquet` of two sweep folders agree bit for bit,
 /// metadata included, apart from the timing columns. Returns the number of runs.
@@ -84,7 +51,7 @@ fn assert_same_sweep(want: &Path, got: &Path) -> usize {
 
 #[test]
 fn array_tasks_run_by_bash_give_the_table_of_one_local_process() {
-    let dir = scratch("bash-array");
+    let dir = scratch("slurm/bash-array");
     let study = dir.join("study.yaml");
     std::fs::write(&study, STUDY).unwrap();
     let (local, out) = (dir.join("local"), dir.join("cluster"));
@@ -98,7 +65,7 @@ fn array_tasks_run_by_bash_give_the_table_of_one_local_process() {
     assert!(said.contains("3 tasks, 2 runs each") && said.contains("sbatch --dependency=afterok:"), "{said}");
     let script = |name: &str| out.join("slurm").join(name);
     for task in ["2", "0", "1"] {
-        let o = clean(Command::new("bash"))
+        let o = without_slurm(Command::new("bash"))
             .arg(script("array.sbatch"))
             .env("SLURM_ARRAY_TASK_ID", task)
             .env("SLURM_CPUS_PER_TASK", "1")
@@ -110,7 +77,7 @@ fn array_tasks_run_by_bash_give_the_table_of_one_local_process() {
     }
     // The last task merged; the merge job writes the same tables again.
     std::fs::remove_file(out.join("runs.parquet")).unwrap();
-    let o = clean(Command::new("bash")).arg(script("merge.sbatch")).output().unwrap();
+    let o = without_slurm(Command::new("bash")).arg(script("merge.sbatch")).output().unwrap();
     assert!(o.status.success(), "{}", text(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("missing       0"), "{}", text(&o));
     assert_eq!(assert_same_sweep(&local, &out), 6);
@@ -124,7 +91,7 @@ fn array_tasks_run_by_bash_give_the_table_of_one_local_process() {
 
 #[test]
 fn bad_requests_are_refused_with_the_reason() {
-    let dir = scratch("errors");
+    let dir = scratch("slurm/errors");
     let study = dir.join("study.yaml");
     std::fs::write(&study, STUDY).unwrap();
     let single = dir.join("single.yaml");
@@ -151,7 +118,7 @@ fn bad_requests_are_refused_with_the_reason() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("has no `design`"), "{}", text(&o));
 
     // Without sbatch the scripts are still written, and the error says what to do.
-    let o = clean(Command::new(BIN))
+    let o = command(&[])
         .args(["slurm", s(&study), "--tasks", "2", "--out", s(&out), "--submit"])
         .env("PATH", &empty_path)
         .output()

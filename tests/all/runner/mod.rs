@@ -10,14 +10,13 @@
 mod sweeps;
 mod tables;
 
+use crate::common::{command, iksph, s, scratch, text};
 use iksph::output::parquet_io::{read_parquet, write_parquet};
 use iksph::output::table::{ColumnData, Table};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
-
-const BIN: &str = env!("CARGO_BIN_EXE_iksph");
 
 /// 2 cases × 2 samples × 2 replicates = 8 runs.
 const STUDY: &str = "\
@@ -48,51 +47,16 @@ fn long_study() -> String {
 }
 const N_LONG: usize = 32;
 
-/// A fresh folder for one test under the target's scratch space.
-fn scratch(name: &str) -> PathBuf {
-    // The process id keeps two test processes on one target folder apart.
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("runner-{}", std::process::id())).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn write_study(dir: &Path, text: &str) -> PathBuf {
     let p = dir.join("study.yaml");
     std::fs::write(&p, text).unwrap();
     p
 }
 
-fn command(args: &[&str]) -> Command {
-    let mut c = Command::new(BIN);
-    c.args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
-        .env_remove("SLURM_ARRAY_TASK_MIN");
-    c
-}
-
-fn iksph(args: &[&str]) -> Output {
-    command(args).output().unwrap()
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
 fn ok(args: &[&str]) -> Output {
     let o = iksph(args);
     assert!(o.status.success(), "iksph {args:?} failed\n{}", text(&o));
     o
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// A table without its wall-clock columns.
@@ -123,13 +87,13 @@ fn uninterrupted(name: &str, text: &str) -> PathBuf {
 /// The uninterrupted sweep every other one is compared with, run once.
 fn reference() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| uninterrupted("reference", STUDY))
+    DIR.get_or_init(|| uninterrupted("runner/reference", STUDY))
 }
 
 /// The same for `long_study`.
 fn long_reference() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| uninterrupted("reference-long", &long_study()))
+    DIR.get_or_init(|| uninterrupted("runner/reference-long", &long_study()))
 }
 
 fn assert_same_runs(dir: &Path) {

@@ -4,7 +4,7 @@ use super::*;
 
 #[test]
 fn expand_lists_every_run_with_common_random_numbers() {
-    let dir = scratch("expand");
+    let dir = scratch("runner/expand");
     let study = write_study(&dir, STUDY);
     let o = ok(&["expand", s(&study), "--format", "csv"]);
     let csv = String::from_utf8(o.stdout).unwrap();
@@ -29,7 +29,7 @@ fn expand_lists_every_run_with_common_random_numbers() {
 
 #[test]
 fn a_sweep_killed_part_way_resumes_to_the_same_table() {
-    let dir = scratch("killed");
+    let dir = scratch("runner/killed");
     let study = write_study(&dir, &long_study());
     let out = dir.join("out");
     let args = ["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet"];
@@ -48,7 +48,7 @@ fn a_sweep_killed_part_way_resumes_to_the_same_table() {
 
 #[test]
 fn ctrl_c_stops_cleanly_and_keeps_finished_runs() {
-    let dir = scratch("ctrl_c");
+    let dir = scratch("runner/ctrl_c");
     let study = write_study(&dir, &long_study());
     let out = dir.join("out");
     let args = ["run", s(&study), "--out", s(&out), "--threads", "1"];
@@ -70,7 +70,7 @@ fn ctrl_c_stops_cleanly_and_keeps_finished_runs() {
 
 #[test]
 fn three_shards_merge_to_the_unsharded_table() {
-    let dir = scratch("shards");
+    let dir = scratch("runner/shards");
     let study = write_study(&dir, STUDY);
     let out = dir.join("out");
     for shard in ["0/3", "1/3", "2/3"] {
@@ -88,7 +88,7 @@ fn three_shards_merge_to_the_unsharded_table() {
 
 #[test]
 fn shards_default_from_slurm_array_variables() {
-    let dir = scratch("slurm");
+    let dir = scratch("runner/slurm");
     let study = write_study(&dir, STUDY);
     let out = dir.join("out");
     let o = command(&["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet"])
@@ -107,7 +107,7 @@ fn shards_default_from_slurm_array_variables() {
 
 #[test]
 fn two_threads_give_the_same_table_as_one() {
-    let dir = scratch("threads");
+    let dir = scratch("runner/threads");
     let study = write_study(&dir, STUDY);
     let out = dir.join("out");
     ok(&["run", s(&study), "--out", s(&out), "--threads", "2", "--quiet"]);
@@ -129,7 +129,7 @@ design:
 
 #[test]
 fn a_run_that_errors_is_a_row_and_another_design_is_refused() {
-    let dir = scratch("errors");
+    let dir = scratch("runner/errors");
     let study = write_study(&dir, ERRORING);
     let out = dir.join("out");
     let o = ok(&["run", s(&study), "--out", s(&out), "--threads", "1"]);
@@ -162,7 +162,7 @@ fn a_run_that_errors_is_a_row_and_another_design_is_refused() {
 #[test]
 fn a_panicking_run_is_a_row() {
     use iksph::runner::{ProgressMode, Shard, SweepOptions, run_sweep_with};
-    let dir = scratch("panic");
+    let dir = scratch("runner/panic");
     let loaded = iksph::study::load_study_str(STUDY, "runner-test.yaml", &[]).unwrap();
     let specs = iksph::study::expand(&loaded).unwrap();
     let opts = SweepOptions {
@@ -193,7 +193,7 @@ fn a_panicking_run_is_a_row() {
 /// with its factor and steps, and the bracket (issue 10 §3: not just "0/1 runs").
 #[test]
 fn a_single_run_logs_its_levels() {
-    let dir = scratch("single-progress");
+    let dir = scratch("runner/single-progress");
     let single = STUDY.split("design:").next().unwrap();
     let study = write_study(&dir, single);
     let out = command(&["run", study.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap(), "--threads", "1"])

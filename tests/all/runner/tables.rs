@@ -12,7 +12,7 @@ fn reproduce_reports_bit_equality_and_differences() {
         assert!(out.join("reproduce/3").join(f).exists(), "{f}");
     }
     // A folder whose stored row was tampered with: reported, exit code 1.
-    let dir = scratch("tampered");
+    let dir = scratch("runner/tampered");
     std::fs::create_dir_all(dir.join("runs")).unwrap();
     let (mut row, meta) = read_parquet(&out.join("runs/3.parquet")).unwrap();
     for c in &mut row.columns {
@@ -109,7 +109,7 @@ fn synthetic_runs(path: &Path) {
 #[test]
 fn summarize_matches_a_hand_computation() {
     use iksph::analysis::{Z95, wilson};
-    let dir = scratch("summarize");
+    let dir = scratch("runner/summarize");
     let path = dir.join("runs.parquet");
     synthetic_runs(&path);
     let o = ok(&["summarize", s(&path), "--format", "json", "--threshold", "1.0"]);
