@@ -176,7 +176,7 @@ pub struct RunWatch {
     mode: ProgressMode,
     bar: Option<ProgressBar>,
     started: Instant,
-    last_log: Mutex<Instant>,
+    log: Throttle,
 }
 
 impl RunWatch {
@@ -188,7 +188,7 @@ impl RunWatch {
             bar
         });
         let now = Instant::now();
-        RunWatch { mode, bar, started: now, last_log: Mutex::new(now) }
+        RunWatch { mode, bar, started: now, log: Throttle::new(LOG_EVERY) }
     }
 
     /// Shows the search's latest state.
@@ -200,9 +200,7 @@ impl RunWatch {
         if self.mode != ProgressMode::Log {
             return;
         }
-        let mut last = self.last_log.lock().unwrap_or_else(|e| e.into_inner());
-        if p.level_done || last.elapsed() >= LOG_EVERY {
-            *last = Instant::now();
+        if self.log.due(p.level_done) {
             eprintln!("[{}] {}", duration(self.started.elapsed()), p.describe());
         }
     }
@@ -211,6 +209,28 @@ impl RunWatch {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
+    }
+}
+
+/// At most one event per interval, from any thread, besides the forced ones.
+pub struct Throttle {
+    every: Duration,
+    last: Mutex<Instant>,
+}
+
+impl Throttle {
+    pub fn new(every: Duration) -> Throttle {
+        Throttle { every, last: Mutex::new(Instant::now()) }
+    }
+
+    /// Whether to act now: when `forced`, or `every` after the last time it said yes.
+    pub fn due(&self, forced: bool) -> bool {
+        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        let due = forced || last.elapsed() >= self.every;
+        if due {
+            *last = Instant::now();
+        }
+        due
     }
 }
 

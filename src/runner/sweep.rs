@@ -16,13 +16,13 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Mutex, mpsc};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 
 use super::plan::{Shard, plan};
-use super::progress::{Progress, ProgressMode};
+use super::progress::{Progress, ProgressMode, Throttle};
 use super::row::{self, Failure, RowSchema, RunRecord, failure_status};
 use crate::output::merge::{HISTORIES_DIR, MergeReport, RUNS_DIR, history_part_path, merge_dir, run_part_path};
 use crate::output::parquet_io::write_parquet;
@@ -163,11 +163,9 @@ where
                 while !stop.load(Ordering::SeqCst) && !halt.load(Ordering::SeqCst) {
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     let Some(spec) = pending.get(k) else { break };
-                    let last = Mutex::new(Instant::now());
+                    let throttle = Throttle::new(PROGRESS_EVERY);
                     let watch = |p: &SearchProgress| {
-                        let mut last = last.lock().unwrap_or_else(|e| e.into_inner());
-                        if p.level_done || last.elapsed() >= PROGRESS_EVERY {
-                            *last = Instant::now();
+                        if throttle.due(p.level_done) {
                             let _ = tx.send(Message::Running(spec.run_index, *p));
                         }
                     };
