@@ -93,7 +93,7 @@ pub const RECOMMENDED_PER_HEIGHT: f64 = 20.0;
 
 /// A note for every distinct slope resolution of the runs coarser than
 /// [`RECOMMENDED_PER_HEIGHT`] particles per height, with what that costs in accuracy
-/// (README, "Cost of a safety factor": the SF converges from above with refinement).
+/// (README, "Cost of a safety factor": the SF still moves with the spacing there).
 pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
     let mut seen: Vec<(f64, f64)> = Vec::new();
     let mut notes = Vec::new();
