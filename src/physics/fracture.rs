@@ -26,6 +26,19 @@
 //! pressure term −(p_i⁺/ρ_i² + p_j⁺/ρ_j²)·∇W, so broken rock rests on intact rock instead
 //! of falling through it, but never pulls or shears. `none`: a broken pair does
 //! nothing at all (broken rock falls through intact rock).
+//!
+//! `residual` (not in the paper): a particle that fails keeps ξ = 1 in the sums and
+//! becomes a *cohesionless Mohr–Coulomb continuum*: from the step it fails its stress is
+//! held on the Drucker–Prager surface matched to c = 0, σt = 0, φ = φ_r
+//! (`fracture.residual_friction_angle`, ψ = 0; `physics::plasticity`), so it carries
+//! compression and the shear its pressure can hold by friction, never tension. At
+//! failure it loses only its cohesion and tensile strength; with `contact` it loses its
+//! whole deviator at once (and its contact springs restart from zero shear), and that
+//! jump onto the neighbours is what cascades a brittle failure through a whole slope
+//! (README, "The paper's simple slope"). This is the residual Mohr–Coulomb strength of
+//! issue 11 §3, the continuum form of broken rock's friction; fissure faces and the
+//! fissure band (ξ = 0 from the start) keep the frictional joint contact. It is still
+//! counted and drawn as a crack of its mode.
 
 use serde::{Deserialize, Serialize};
 
@@ -86,8 +99,16 @@ impl FractureCoupling {
         }
     }
 
+    /// Whether pairs with ξ = 0 (fissure bands, and broken particles under `contact`)
+    /// still push.
     pub fn keeps_contact(&self) -> bool {
-        self.damaged == DamagedContact::Contact
+        matches!(self.damaged, DamagedContact::Contact | DamagedContact::Residual)
+    }
+
+    /// Whether a particle that fails keeps ξ = 1 and a residual frictional strength
+    /// (`residual`) instead of ξ = 0.
+    pub fn keeps_residual_strength(&self) -> bool {
+        self.damaged == DamagedContact::Residual
     }
 
     /// How a pair interacts: `cut` when it crosses a fissure (`solver::cuts`).
@@ -161,6 +182,9 @@ pub enum DamagedContact {
     Contact,
     /// A broken pair does nothing at all.
     None,
+    /// A failed particle keeps ξ = 1 and a cohesionless Mohr–Coulomb strength φ_r;
+    /// fissures keep the contact (see "What a damaged particle keeps").
+    Residual,
 }
 
 #[cfg(test)]
@@ -212,5 +236,7 @@ mod tests {
         assert_eq!(pair.weight(1.0, 0.0), 0.0);
         assert_eq!(pair.weight(1.0, 1.0), 1.0);
         assert!(paper.keeps_contact() && !pair.keeps_contact());
+        let residual = FractureCoupling { coupling: Coupling::Pairwise, damaged: DamagedContact::Residual };
+        assert!(residual.keeps_contact() && residual.keeps_residual_strength() && !paper.keeps_residual_strength());
     }
 }

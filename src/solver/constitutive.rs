@@ -64,20 +64,24 @@ pub fn correct(
     if !model.material_limits {
         return None;
     }
+    if model.particles.is_broken(i) {
+        // Broken under `fracture.damaged: residual` (ξ stays 1).
+        let (s, _) = residual_strength(model, i).return_map(
+            model.particles.bulk[i],
+            model.particles.shear[i],
+            [p[0], *txx, *tyy, *txy],
+        );
+        apply_return(s, p, txx, tyy, txy, p_shift);
+        return None;
+    }
     match model.constitutive {
         Constitutive::Elastic => None,
         Constitutive::MohrCoulomb => {
             let part = &model.particles;
             let (c, phi, psi, st) = reduced(part, i, model.strength_factor);
             let dp = DruckerPrager::matched(c, phi, psi, st);
-            let (s, dl) = dp.return_map(part.bulk[i], part.shear[i], [p[0], *txx, *tyy, *txy]);
-            if dl > 0.0 || s[0] != p[0] {
-                *p_shift += s[0] - p[0];
-                p[0] = s[0];
-                *txx = s[1];
-                *tyy = s[2];
-                *txy = s[3];
-            }
+            let (s, _) = dp.return_map(part.bulk[i], part.shear[i], [p[0], *txx, *tyy, *txy]);
+            apply_return(s, p, txx, tyy, txy, p_shift);
             None
         }
         // A nonlocal strength judges the averaged stress once every particle is
@@ -87,6 +91,28 @@ pub fn correct(
     }
 }
 
+/// The returned state s = (p, τxx, τyy, τxy) replaces the particle's; the pressure's
+/// change goes into its shift so the EOS keeps answering from the returned state.
+#[inline]
+fn apply_return(s: [f64; 4], p: &mut [f64], txx: &mut f64, tyy: &mut f64, txy: &mut f64, p_shift: &mut f64) {
+    if s != [p[0], *txx, *tyy, *txy] {
+        *p_shift += s[0] - p[0];
+        p[0] = s[0];
+        *txx = s[1];
+        *tyy = s[2];
+        *txy = s[3];
+    }
+}
+
+/// Broken rock's strength under `fracture.damaged: residual` (physics::fracture, "What
+/// a damaged particle keeps"): Drucker–Prager matched to c = 0, φ_r (reduced by the
+/// strength-reduction factor), ψ = 0, no tension.
+#[inline]
+fn residual_strength(model: &Model, i: usize) -> DruckerPrager {
+    let tan_phi_r = model.joints.as_ref().map_or(model.particles.friction[i].tan(), |j| j.residual.tan_phi);
+    DruckerPrager::matched(0.0, (tan_phi_r / model.strength_factor).atan(), 0.0, 0.0)
+}
+
 /// Eq. 8–9 for particle i's (reduced) strength on `stress` (its own, or averaged).
 #[inline]
 pub fn brittle_failure(model: &Model, i: usize, stress: [f64; 4]) -> Option<Failure> {
@@ -94,20 +120,101 @@ pub fn brittle_failure(model: &Model, i: usize, stress: [f64; 4]) -> Option<Fail
     fracture::criterion(stress, &Strength { tensile: st, cohesion: c, friction: phi })
 }
 
-/// Marks particle i as failed.
-pub fn mark_failed(p: &mut Particles, i: usize, failure: Failure, time: f64, factor: f64) {
-    p.xi[i] = 0.0;
+/// Marks particle i as failed: ξ = 0 and no deviator (Eq. 6), or, under `fracture.damaged:
+/// residual`, ξ = 1 and its stress returned to the residual surface.
+pub fn mark_failed(model: &mut Model, i: usize, failure: Failure, time: f64, factor: f64) {
+    let residual = model.fracture.is_some_and(|f| f.keeps_residual_strength()).then(|| residual_strength(model, i));
+    let p = &mut model.particles;
     p.state[i] = match failure {
         Failure::Tensile => State::Tensile,
         Failure::Shear => State::Shear,
     };
     p.failed_at[i] = time;
     p.failed_at_factor[i] = factor;
+    if let Some(dp) = residual {
+        let (s, _) = dp.return_map(p.bulk[i], p.shear[i], [p.p[i], p.txx[i], p.tyy[i], p.txy[i]]);
+        p.p_shift[i] += s[0] - p.p[i];
+        [p.p[i], p.txx[i], p.tyy[i], p.txy[i]] = s;
+        return;
+    }
+    p.xi[i] = 0.0;
     p.txx[i] = 0.0;
     p.tyy[i] = 0.0;
     p.txy[i] = 0.0;
     if p.p[i] < 0.0 {
         p.p_shift[i] -= p.p[i];
         p.p[i] = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::fracture::{Coupling, DamagedContact, FractureCoupling};
+    use crate::physics::joint_contact::{Coulomb, JointContact};
+    use crate::physics::plasticity::alpha;
+    use crate::physics::walls;
+
+    fn brittle_model(damaged: DamagedContact) -> (Model, usize) {
+        let study = crate::run::bench::plate_study(400);
+        let mut m = crate::scene::build(&study, 1).unwrap().model;
+        m.constitutive = Constitutive::Brittle;
+        m.fracture = Some(FractureCoupling { coupling: Coupling::Pairwise, damaged });
+        m.joints = Some(JointContact::new(Coulomb::new(30.0, 0.0), Coulomb::new(35.0, 0.0)));
+        let i = (0..m.particles.len()).find(|&i| walls::integrates_stress(&m.particles, i)).unwrap();
+        (m, i)
+    }
+
+    fn load(m: &mut Model, i: usize, state: [f64; 4]) {
+        let p = &mut m.particles;
+        [p.p[i], p.txx[i], p.tyy[i], p.txy[i]] = state;
+        p.p_shift[i] = 0.0;
+    }
+
+    fn state(m: &Model, i: usize) -> [f64; 4] {
+        let p = &m.particles;
+        [p.p[i], p.txx[i], p.tyy[i], p.txy[i]]
+    }
+
+    /// `residual`: a particle that fails in shear under pressure p keeps ξ = 1 and the
+    /// shear its pressure holds by friction, √J2 = 3α(φ_r)·p (c = 0); the `contact` mode
+    /// zeroes it (Eq. 6). Under strength reduction F the friction is tan φ_r/F.
+    #[test]
+    fn broken_rock_keeps_the_shear_its_friction_holds() {
+        let (p0, shear) = (1.0e6, 2.0e6);
+        let (mut m, i) = brittle_model(DamagedContact::Residual);
+        load(&mut m, i, [p0, 0.0, 0.0, shear]);
+        mark_failed(&mut m, i, Failure::Shear, 0.0, 1.0);
+        assert_eq!((m.particles.xi[i], m.particles.state[i]), (1.0, State::Shear));
+        let kept = 3.0 * alpha(35f64.to_radians()) * p0;
+        let s = state(&m, i);
+        assert!((s[0] - p0).abs() < 1e-6 && (s[3] - kept).abs() < 1e-6 * kept, "{s:?} vs τ = {kept:.4e}");
+        // The next steps hold it there: a larger trial shear returns to the same surface.
+        let (mut p, mut txx, mut tyy, mut txy, mut shift) = ([p0], 0.0, 0.0, 3.0 * shear, 0.0);
+        assert_eq!(correct(&m, i, &mut p, &mut txx, &mut tyy, &mut txy, &mut shift, 1.0), None);
+        assert!((txy - kept).abs() < 1e-6 * kept, "{txy:.4e}");
+        // Strength reduction F = 2: tan φ_r / 2.
+        m.strength_factor = 2.0;
+        let (mut p, mut txx, mut tyy, mut txy, mut shift) = ([p0], 0.0, 0.0, shear, 0.0);
+        correct(&m, i, &mut p, &mut txx, &mut tyy, &mut txy, &mut shift, 1.0);
+        let reduced = 3.0 * alpha((35f64.to_radians().tan() / 2.0).atan()) * p0;
+        assert!((txy - reduced).abs() < 1e-6 * reduced && reduced < 0.6 * kept, "{txy:.4e} vs {reduced:.4e}");
+
+        let (mut c, j) = brittle_model(DamagedContact::Contact);
+        load(&mut c, j, [p0, 0.0, 0.0, shear]);
+        mark_failed(&mut c, j, Failure::Shear, 0.0, 1.0);
+        assert_eq!((c.particles.xi[j], state(&c, j)), (0.0, [p0, 0.0, 0.0, 0.0]));
+    }
+
+    /// Broken rock never pulls: a residual particle in tension returns to zero stress,
+    /// the pressure's change kept in its shift.
+    #[test]
+    fn broken_rock_carries_no_tension() {
+        let (mut m, i) = brittle_model(DamagedContact::Residual);
+        load(&mut m, i, [-2.0e5, 1.0e5, -1.0e5, 5.0e4]);
+        mark_failed(&mut m, i, Failure::Tensile, 0.0, 1.0);
+        assert_eq!(state(&m, i), [0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(m.particles.p_shift[i], 2.0e5);
+        assert_eq!(m.particles.state[i], State::Tensile);
     }
 }

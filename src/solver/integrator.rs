@@ -347,6 +347,7 @@ impl Solver {
         });
         let (time, factor) = (self.time + dt, self.model.gravity_factor * self.model.strength_factor);
         let p = &mut self.model.particles;
+        let mut failed = Vec::new();
         for (i, u) in updated.into_iter().enumerate() {
             let Some(u) = u else { continue };
             p.rho[i] = u.rho;
@@ -357,13 +358,14 @@ impl Solver {
             p.e[i] = u.e;
             p.p_shift[i] = u.shift;
             if let Some(f) = u.failure {
-                constitutive::mark_failed(p, i, f, time, factor);
+                failed.push((i, f));
             }
         }
         if let Some(n) = &self.nonlocal {
-            for (i, f) in n.failures(&self.model) {
-                constitutive::mark_failed(&mut self.model.particles, i, f, time, factor);
-            }
+            failed.extend(n.failures(&self.model));
+        }
+        for (i, f) in failed {
+            constitutive::mark_failed(&mut self.model, i, f, time, factor);
         }
     }
 

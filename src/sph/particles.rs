@@ -133,6 +133,12 @@ impl Particles {
         self.kind[i] == Kind::Solid
     }
 
+    /// A particle broken by fracture (Eq. 8–9), tensile or shear; not a fissure particle.
+    #[inline]
+    pub fn is_broken(&self, i: usize) -> bool {
+        matches!(self.state[i], State::Tensile | State::Shear)
+    }
+
     /// A fixed (no-slip) wall particle.
     #[inline]
     pub fn is_fixed_wall(&self, i: usize) -> bool {
