@@ -340,6 +340,14 @@ pub fn update_shear(
     jc.state.force = force;
 }
 
+impl JointContact {
+    /// Scales every pair's shear history by r (a level's scaled start,
+    /// `stability::start`); the applied forces follow at the next `update_shear`.
+    pub fn scale_history(&mut self, r: f64) {
+        self.state.shear.iter_mut().for_each(|s| *s *= r);
+    }
+}
+
 /// No pair is a contact pair (no fissure cuts a pair, no particle is broken): every
 /// history is zero, as `update_shear` would find, without visiting the pairs.
 pub fn rest(jc: &mut JointContact) {

@@ -146,12 +146,10 @@ impl Solver {
     /// of a gravity level, `stability::start`): neighbour lists, fissure cuts, forces and
     /// the time step follow the new state.
     pub fn state_changed(&mut self) {
-        if self.update_neighbours()
-            && let Some(mut jc) = self.model.joints.take()
-        {
-            jc.state.follow(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
-            self.model.joints = Some(jc);
-        }
+        let rebuilt = self.update_neighbours();
+        // The joints' applied forces from the history as it now is (capped, and the
+        // dashpot from the current velocities): no slip over a step of length 0.
+        self.update_joints(rebuilt, 0.0);
         self.evaluate_forces();
         self.dt = self.stable_dt();
     }
@@ -221,17 +219,54 @@ impl Solver {
         })
     }
 
-    /// RMS net acceleration over the solid, relative to the acting gravity: the
-    /// unbalanced-force ratio used as the equilibrium criterion.
+    /// RMS net acceleration over the body (the solid particles that are not
+    /// [`debris`](Self::debris)), relative to the acting gravity: the unbalanced-force
+    /// ratio used as the equilibrium criterion.
     pub fn unbalanced_force_ratio(&self) -> f64 {
         let p = &self.model.particles;
-        let (acc, kind, mass) = (&self.acc, &p.kind, &p.mass);
+        let debris = self.debris();
+        let in_body = |i: usize| p.kind[i] == Kind::Solid && !debris[i];
+        let (acc, mass) = (&self.acc, &p.mass);
         let num = reduce::sum(p.len(), |i| {
-            if kind[i] == Kind::Solid { mass[i] * (acc[i][0] * acc[i][0] + acc[i][1] * acc[i][1]) } else { 0.0 }
+            if in_body(i) { mass[i] * (acc[i][0] * acc[i][0] + acc[i][1] * acc[i][1]) } else { 0.0 }
         });
-        let den = reduce::sum(p.len(), |i| if kind[i] == Kind::Solid { mass[i] } else { 0.0 });
+        let den = reduce::sum(p.len(), |i| if in_body(i) { mass[i] } else { 0.0 });
         let g = self.model.gravity * self.model.gravity_factor;
+        if den == 0.0 {
+            return 0.0;
+        }
         (num / den).sqrt() / if g > 0.0 { g } else { 1.0 }
+    }
+
+    /// Kinetic energy of the body (debris left out), for the equilibrium criterion.
+    pub fn body_kinetic_energy(&self) -> f64 {
+        let p = &self.model.particles;
+        let debris = self.debris();
+        reduce::sum(p.len(), |i| {
+            if p.kind[i] == Kind::Solid && !debris[i] {
+                0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i])
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// Solid particles with no other particle within the kernel support: debris in free
+    /// flight (rock that came off the face, or fell past the end of the section and
+    /// falls for ever). Its acceleration is g and its motion ballistic, so counted in
+    /// the equilibrium criterion it would keep a body that is at rest from ever
+    /// converging (a fissured slope's levels ran to `run.max_steps` that way). It is
+    /// back in the body as soon as it lands on something.
+    pub fn debris(&self) -> Vec<bool> {
+        let p = &self.model.particles;
+        let support2 = self.model.kernel.support().powi(2);
+        map_particles(p.len(), |i| {
+            p.kind[i] == Kind::Solid
+                && !self.nl.of(i).iter().any(|&j| {
+                    let j = j as usize;
+                    j != i && (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2) < support2
+                })
+        })
     }
 
     /// One step. On divergence the state is left as it was found broken.

@@ -66,7 +66,8 @@ pub fn record(solver: &Solver, history: &mut History, extra: &[(&str, f64)]) {
 
 /// Steps with damping until equilibrium, or `max_steps` have passed. Equilibrium: the
 /// unbalanced-force ratio (RMS net acceleration / g) is below the model's tolerance and
-/// so is the ratio of kinetic to strain energy. `on_output` is called every `output_every`
+/// so is the ratio of kinetic to strain energy, both over the body (debris in free
+/// flight left out, `Solver::debris`). `on_output` is called every `output_every`
 /// steps (history rows, progress).
 pub fn relax(solver: &mut Solver, max_steps: u64, output_every: u64, on_output: impl FnMut(&Solver)) -> RelaxOutcome {
     relax_while(solver, max_steps, output_every, on_output, |_| true)
@@ -99,7 +100,7 @@ pub fn relax_while(
             // Both the forces and the motion must have died out: under adaptive damping a
             // creeping plastic body has a small damping coefficient and so a small
             // unbalanced force while it still moves.
-            if ratio < tol && solver.kinetic_energy() < tol * solver.strain_energy() {
+            if ratio < tol && solver.body_kinetic_energy() < tol * solver.strain_energy() {
                 on_output(solver);
                 return RelaxOutcome { converged: true, steps: k, ratio, divergence: None };
             }

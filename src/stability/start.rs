@@ -26,20 +26,37 @@
 //! elastic levels, 7,910 against 15,310 on the paper's simple slope, but moved the
 //! coarse flat c–φ slope's F_g by 5%, from 4.0 to 4.2.)
 //!
+//! The joint contact's shear springs (physics::joint_contact) are part of the stress
+//! state and are scaled alike: left at F_old they would hold the scaled body back by
+//! (1 − 1/r) of their shear, and a deep joint pair's shear is many times its particles'
+//! weight (unscaled, a fissured slope's levels began with an unbalanced-force ratio of
+//! about 1, i.e. RMS accelerations of g, and crept to `run.max_steps`).
+//!
+//! **Debris is not thrown.** A level can be stable while a few particles have come off
+//! the face and fallen metres; scaling *their* displacement would throw them (r − 1)·u
+//! further, into the ground or another particle (a fissured slope's level began with
+//! an unbalanced-force ratio of 3.2 that way). So no particle is moved by more than
+//! `MAX_SHIFT`·dx: the body's own displacements are orders of magnitude below that
+//! (1.4 cm at dx = 10 m on a 486 m slope), so the cap only ever touches debris.
+//!
 //! The pressure is scaled (p → r·p) and so is the density's departure from ρ0; the
 //! plastic pressure offset takes up the difference, so that p = EOS(ρ, e) + p_shift
 //! still holds (exactly r·p_shift for the linear EOS). Strength reduction changes no
 //! load: its levels start as they are.
 
 use crate::solver::Solver;
+
+/// The scaled start moves no particle by more than this many spacings.
+pub const MAX_SHIFT: f64 = 0.1;
 use crate::sph::Kind;
 
 /// Scales the solver's displacement (solids) and stress (solids and fixed walls, which
 /// carry their own stress) by `r` about the reference positions; solid velocities are
-/// zeroed. The caller then calls
+/// zeroed; the joint shear history is scaled too. The caller then calls
 /// `Solver::state_changed` (neighbour lists, forces, time step).
 pub fn scale_state(solver: &mut Solver, r: f64) {
     let eos = solver.model.eos;
+    let max_shift = MAX_SHIFT * solver.model.dx;
     let p = &mut solver.model.particles;
     for i in 0..p.len() {
         let solid = p.kind[i] == Kind::Solid;
@@ -48,8 +65,11 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
             continue;
         }
         if solid {
-            p.x[i] = p.x_ref[i] + r * (p.x[i] - p.x_ref[i]);
-            p.y[i] = p.y_ref[i] + r * (p.y[i] - p.y_ref[i]);
+            let (ux, uy) = (p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]);
+            let shift = (r - 1.0) * (ux * ux + uy * uy).sqrt();
+            let s = if shift > max_shift { 1.0 + (r - 1.0) * max_shift / shift } else { r };
+            p.x[i] = p.x_ref[i] + s * ux;
+            p.y[i] = p.y_ref[i] + s * uy;
             p.vx[i] = 0.0;
             p.vy[i] = 0.0;
         }
@@ -59,5 +79,8 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
         p.txy[i] *= r;
         p.p[i] *= r;
         p.p_shift[i] = p.p[i] - eos.pressure(p.bulk[i], p.rho[i], p.rho0[i], p.e[i]);
+    }
+    if let Some(jc) = solver.model.joints.as_mut() {
+        jc.scale_history(r);
     }
 }
