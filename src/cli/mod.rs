@@ -121,3 +121,15 @@ pub fn write_pictures(
         }
     }
 }
+
+/// Writes a single run's final state for ParaView into `out/vtk/` (run::vtk); a file
+/// that cannot be written is a warning, never a lost run.
+pub fn write_vtk(out: &std::path::Path, result: &crate::run::RunResult) -> Vec<String> {
+    match crate::run::vtk::write(&out.join("vtk"), &result.solver) {
+        Ok(names) => names.into_iter().map(|n| format!("vtk/{n}")).collect(),
+        Err(e) => {
+            eprintln!("warning: VTK files not written: {e:#}");
+            Vec::new()
+        }
+    }
+}

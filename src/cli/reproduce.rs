@@ -22,6 +22,9 @@ pub struct ReproduceArgs {
     /// Worker threads for the run (default: all cores); the result does not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Also write its final state for ParaView into DIR/reproduce/RUN_INDEX/vtk/.
+    #[arg(long)]
+    pub vtk: bool,
 }
 
 /// The stored row of run `i`: its part, else its row of runs.parquet.
@@ -109,6 +112,9 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         write_json_atomic(&out.join("summary.json"), &result.summary(&spec.study))?;
         wrote.extend(["particles.parquet".to_string(), "summary.json".into()]);
         wrote.extend(super::write_pictures(&out, &spec.study, result));
+        if args.vtk {
+            wrote.extend(super::write_vtk(&out, result));
+        }
     }
     println!("run {i}: {}; wrote {}/{{{}}}", rec.status, out.display(), wrote.join(", "));
     // Compare what the files hold, so both rows went through the same writer.

@@ -38,6 +38,11 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(long)]
     pub quiet: bool,
+    /// Single runs: also write the final state for ParaView into OUT/vtk/ (particles.vtp
+    /// with the columns of particles.parquet, fissures.vtp, run.pvd). For a run of a
+    /// sweep: `iksph reproduce DIR RUN --vtk`.
+    #[arg(long)]
+    pub vtk: bool,
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
@@ -64,6 +69,9 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     if args.shard.is_some() || args.fail_fast {
         eprintln!("note: --shard and --fail-fast apply to designs; this study is a single run");
     }
+    if args.vtk && loaded.study.design.is_some() {
+        eprintln!("note: --vtk applies to single runs; for a run of this sweep: iksph reproduce DIR RUN_INDEX --vtk");
+    }
     let pool = super::thread_pool(args.threads)?;
     let watch = RunWatch::start(ProgressMode::auto(args.quiet));
     let result = pool.install(|| crate::run::execute_watched(&spec.study, spec.seed, &|p| watch.update(p)));
@@ -74,7 +82,10 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     parquet_io::write_parquet(&out.join("particles.parquet"), &crate::run::tables::particles(&result.solver)?, &meta)?;
     parquet_io::write_parquet(&out.join("history.parquet"), &crate::run::tables::run_history(&result)?, &meta)?;
     atomic::write_json_atomic(&out.join("summary.json"), &summary)?;
-    let pictures = super::write_pictures(&out, &spec.study, &result);
+    let mut pictures = super::write_pictures(&out, &spec.study, &result);
+    if args.vtk {
+        pictures.extend(super::write_vtk(&out, &result));
+    }
     if !args.quiet {
         println!("{}", serde_json::to_string_pretty(&summary)?);
         let mut wrote = vec!["summary.json".to_string(), "particles.parquet".into(), "history.parquet".into()];

@@ -8,6 +8,7 @@ pub mod merge;
 pub mod parquet_io;
 pub mod provenance;
 pub mod table;
+pub mod vtk;
 
 pub use atomic::{write_atomic, write_json_atomic};
 pub use merge::{

@@ -6,6 +6,7 @@
 pub mod bench;
 pub mod figures;
 pub mod tables;
+pub mod vtk;
 
 use crate::scene::{self, Body};
 use crate::solver::relax::{self, RunOutcome};

@@ -21,3 +21,4 @@ mod runner;
 mod slope;
 mod slurm;
 mod studies;
+mod vtk;
