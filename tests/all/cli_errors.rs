@@ -139,3 +139,19 @@ fn duplicate_key_is_named_with_its_line() {
     assert_eq!(code, 2);
     assert!(err.contains("duplicate key material.density") && err.contains(":13"), "{err}");
 }
+
+/// Output into a pipe the reader has already closed (`iksph expand … | head -0`): the
+/// command ends quietly, as other command-line tools do, not with a panic about a broken
+/// pipe (found by hand with `iksph status DIR | head`).
+#[test]
+fn closed_output_pipe_is_not_a_panic() {
+    let mut child = crate::common::command(&["expand", "studies/quickstart.yaml"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "panic on a closed pipe: {stderr}");
+}
