@@ -356,7 +356,8 @@ pub enum Until {
 #[serde(deny_unknown_fields)]
 pub struct Fracture {
     pub coupling: Coupling,
-    /// What a damaged pair keeps.
+    /// What a failed particle keeps: `contact` (pressure only, the paper's ξ = 0),
+    /// `none`, or `residual` (ξ = 1 and a cohesionless Mohr–Coulomb strength φ_r).
     #[serde(default)]
     pub damaged: DamagedContact,
     /// Critical distance ℓ (m) of the nonlocal strength (`physics::nonlocal_strength`):
@@ -364,8 +365,8 @@ pub struct Fracture {
     /// Absent: the paper's local criterion.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nonlocal_length: Option<f64>,
-    /// Friction angle φ_r (degrees) of broken rock's contacts (physics::joint_contact);
-    /// default: the material's friction angle.
+    /// Friction angle φ_r (degrees) of broken rock: its contacts (physics::joint_contact)
+    /// or, under `residual`, its residual strength; default: the material's friction angle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub residual_friction_angle: Option<f64>,
 }

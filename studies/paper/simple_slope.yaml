@@ -6,6 +6,9 @@
 # chosen so that Bishop's simplified method on this section gives Geostudio's 2.855:
 #   python3 bench/bishop.py --height 16 --angle 45 --crest 4 --toe 4 --base 0 \
 #       --gamma 19620 --phi 35 --target 2.855     # -> c = 77.75 kPa
+# Broken rock keeps a cohesionless Mohr-Coulomb strength (fracture.damaged: residual,
+# phi_r = the material's 35 deg), so one failure does not cascade through the body
+# (README "The paper's simple slope": SF 3.547; damaged: contact gives 2.98).
 # Section: 4 m toe flat + 16 m face + 4 m crest flat = 24 m; firm base at the toe.
 name: simple-slope
 seed: 1
@@ -27,7 +30,7 @@ material:
   cohesion: 7.775e4
   friction_angle: 35.0
 gravity: 9.81
-fracture: {coupling: pairwise, damaged: contact}
+fracture: {coupling: pairwise, damaged: residual}
 analysis:
   method: gravity_increase
   start: 1.0
