@@ -64,7 +64,7 @@ pub fn correct(
     if !model.material_limits {
         return None;
     }
-    if model.particles.is_broken(i) {
+    if model.particles.is_broken(i) && model.fracture.is_some_and(|f| f.keeps_residual_strength()) {
         // Broken under `fracture.damaged: residual` (ξ stays 1).
         let (s, _) = residual_strength(model, i).return_map(
             model.particles.bulk[i],

@@ -10,7 +10,11 @@
 
 use crate::common::{figure, run_study};
 use iksph::run::RunResult;
-use iksph::stability::Level;
+use iksph::scene;
+use iksph::solver::Solver;
+use iksph::sph::{Kind, State};
+use iksph::stability::{self, FactorKind, Level};
+use iksph::study::{expand, load_study};
 use std::sync::OnceLock;
 
 const CUT: &str = "studies/validation/vertical_cut.yaml";
@@ -167,4 +171,48 @@ fn cohesionless_slope_steeper_than_phi_fails_at_tan_phi_over_tan_beta() {
     let (low, high) = (s.sf_low.unwrap(), s.sf_high.unwrap());
     let exact = 35f64.to_radians().tan() / 45f64.to_radians().tan();
     assert!(low <= 1.05 * exact && high >= 0.95 * exact, "bracket [{low}, {high}] against {exact:.3}");
+}
+
+/// Broken rock under `fracture.damaged: residual` is the cohesionless Mohr–Coulomb
+/// material of its residual friction φ_r: a 45° brittle slope whose every particle is
+/// broken from the start has the strength-reduction answer SF = tan φ_r / tan β of the
+/// infinite slope, 0.700 for φ_r = 35° and 0.466 for φ_r = 25° (the rock's own φ = 35°
+/// in both, so the second bracket moves only if φ_r is what holds the slope), within 5%.
+#[test]
+fn fully_broken_residual_slope_fails_at_tan_phi_r_over_tan_beta() {
+    for phi_r in [35.0f64, 25.0] {
+        let sets = [
+            COARSE.to_string(),
+            "scene.angle=45".into(),
+            "material.model=brittle".into(),
+            "material.friction_angle=35".into(),
+            "material.tensile_strength=3e5".into(),
+            "material.dilation_angle=null".into(),
+            format!("fracture={{coupling: pairwise, damaged: residual, residual_friction_angle: {phi_r}}}"),
+            "analysis.method=strength_reduction".into(),
+            "analysis.start=0.3".into(),
+            "analysis.step=0.2".into(),
+            "analysis.tolerance=0.05".into(),
+            "analysis.max_factor=2".into(),
+        ];
+        let loaded = load_study(std::path::Path::new("studies/validation/slope_60.yaml"), &sets)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let spec = &expand(&loaded).unwrap()[0];
+        let mut model = scene::build(&spec.study, spec.seed).expect("scene").model;
+        let p = &mut model.particles;
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Solid {
+                p.state[i] = State::Shear;
+            }
+        }
+        let mut solver = Solver::new(model);
+        let a = spec.study.analysis.as_ref().unwrap();
+        let r = stability::search(&mut solver, FactorKind::Strength, a, spec.study.run.max_steps, 10.0, &|_| {});
+        let (low, high) = (r.sf_low.expect("a stable level"), r.sf_high.expect("a failed level"));
+        let exact = phi_r.to_radians().tan() / 45f64.to_radians().tan();
+        assert!(
+            low <= 1.05 * exact && high >= 0.95 * exact,
+            "φ_r = {phi_r}: bracket [{low}, {high}] against {exact:.3}"
+        );
+    }
 }
