@@ -106,6 +106,15 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
     });
     let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty())
         .then_some(FractureCoupling { coupling: fracture_spec.coupling, damaged: fracture_spec.damaged });
+    if fracture.is_some_and(|f| f.keeps_residual_strength()) {
+        // `residual`: the band keeps ξ = 1 and the joint's strength (physics::fracture);
+        // the pairs across the fissure line are cut all the same (solver/cuts.rs).
+        for i in 0..particles.len() {
+            if particles.state[i] == crate::sph::State::Fissure {
+                particles.xi[i] = 1.0;
+            }
+        }
+    }
     let joints = fracture.filter(FractureCoupling::keeps_contact).map(|_| joint_contact(study, &fracture_spec));
     let eos = match study.material.eos {
         Eos::Linear => EquationOfState::Linear,

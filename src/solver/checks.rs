@@ -1,7 +1,7 @@
 //! Per-step health checks: a run ends `diverged` with a message naming the step, the
 //! particle and the quantity, rather than producing garbage rows or panicking.
 
-use crate::sph::{Kind, Particles};
+use crate::sph::{Kind, Particles, State};
 use rayon::prelude::*;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -12,8 +12,8 @@ pub struct Divergence {
 }
 
 /// The first (lowest-index) solid particle with a non-finite or absurd quantity. A
-/// damaged particle (ξ = 0, or broken under `fracture.damaged: residual`) may lose
-/// density freely: it carries no tension, and broken rock that spreads apart is not a
+/// damaged particle (broken or in a fissure band, ξ = 0 or under `fracture.damaged:
+/// residual`) may lose density freely: it carries no tension, and broken rock that spreads apart is not a
 /// numerical failure.
 pub fn check_particles(p: &Particles, step: u64, time: f64) -> Result<(), Divergence> {
     let bad = (0..p.len()).into_par_iter().find_first(|&i| {
@@ -27,7 +27,7 @@ pub fn check_particles(p: &Particles, step: u64, time: f64) -> Result<(), Diverg
                 && p.txx[i].is_finite()
                 && p.tyy[i].is_finite()
                 && p.txy[i].is_finite()
-                && (p.xi[i] == 0.0 || p.is_broken(i) || p.rho[i] > 0.2 * p.rho0[i])
+                && (p.state[i] != State::Intact || p.rho[i] > 0.2 * p.rho0[i])
                 && p.rho[i] < 5.0 * p.rho0[i])
     });
     let Some(i) = bad else { return Ok(()) };

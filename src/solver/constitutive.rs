@@ -64,8 +64,8 @@ pub fn correct(
     if !model.material_limits {
         return None;
     }
-    if model.particles.is_broken(i) && model.fracture.is_some_and(|f| f.keeps_residual_strength()) {
-        // Broken under `fracture.damaged: residual` (ξ stays 1).
+    if model.particles.state[i] != State::Intact && model.fracture.is_some_and(|f| f.keeps_residual_strength()) {
+        // Broken, or in a fissure band, under `fracture.damaged: residual` (ξ stays 1).
         let (s, _) = residual_strength(model, i).return_map(
             model.particles.bulk[i],
             model.particles.shear[i],
@@ -104,13 +104,17 @@ fn apply_return(s: [f64; 4], p: &mut [f64], txx: &mut f64, tyy: &mut f64, txy: &
     }
 }
 
-/// Broken rock's strength under `fracture.damaged: residual` (physics::fracture, "What
-/// a damaged particle keeps"): Drucker–Prager matched to c = 0, φ_r (reduced by the
-/// strength-reduction factor), ψ = 0, no tension.
+/// The strength of a broken or fissure-band particle under `fracture.damaged: residual`
+/// (physics::fracture, "What a damaged particle keeps"): Drucker–Prager matched to the
+/// residual c = 0, φ_r of broken rock, or to the joint's c_j, φ_j in a fissure band
+/// (both reduced by the strength-reduction factor), ψ = 0, no tension.
 #[inline]
 fn residual_strength(model: &Model, i: usize) -> DruckerPrager {
-    let tan_phi_r = model.joints.as_ref().map_or(model.particles.friction[i].tan(), |j| j.residual.tan_phi);
-    DruckerPrager::matched(0.0, (tan_phi_r / model.strength_factor).atan(), 0.0, 0.0)
+    let p = &model.particles;
+    let law = model.joints.as_ref().map(|j| if p.state[i] == State::Fissure { j.joint } else { j.residual });
+    let (tan_phi, c) = law.map_or((p.friction[i].tan(), 0.0), |l| (l.tan_phi, l.cohesion));
+    let f = model.strength_factor;
+    DruckerPrager::matched(c / f, (tan_phi / f).atan(), 0.0, 0.0)
 }
 
 /// Eq. 8–9 for particle i's (reduced) strength on `stress` (its own, or averaged).
@@ -204,6 +208,20 @@ mod tests {
         load(&mut c, j, [p0, 0.0, 0.0, shear]);
         mark_failed(&mut c, j, Failure::Shear, 0.0, 1.0);
         assert_eq!((c.particles.xi[j], state(&c, j)), (0.0, [p0, 0.0, 0.0, 0.0]));
+    }
+
+    /// `residual`: a fissure-band particle (ξ = 1) holds the joint's strength, here
+    /// c_j = 0, φ_j = 30°, not broken rock's φ_r = 35°, and is never judged by Eq. 8–9.
+    #[test]
+    fn fissure_band_holds_the_joint_strength() {
+        let (p0, shear) = (1.0e6, 2.0e6);
+        let (mut m, i) = brittle_model(DamagedContact::Residual);
+        m.particles.state[i] = State::Fissure;
+        let (mut p, mut txx, mut tyy, mut txy, mut shift) = ([p0], 0.0, 0.0, shear, 0.0);
+        assert_eq!(correct(&m, i, &mut p, &mut txx, &mut tyy, &mut txy, &mut shift, 1.0), None);
+        let joint = 3.0 * alpha(30f64.to_radians()) * p0;
+        assert!((txy - joint).abs() < 1e-6 * joint, "{txy:.4e} vs {joint:.4e}");
+        assert_eq!(m.particles.state[i], State::Fissure);
     }
 
     /// Broken rock never pulls: a residual particle in tension returns to zero stress,

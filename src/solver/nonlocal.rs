@@ -8,7 +8,7 @@
 use super::{Model, constitutive, cuts};
 use crate::physics::fracture::Failure;
 use crate::physics::nonlocal_strength::{self, Field};
-use crate::sph::{Kind, NeighbourList};
+use crate::sph::{Kind, NeighbourList, State};
 use rayon::prelude::*;
 
 #[derive(Clone)]
@@ -60,8 +60,7 @@ impl NonlocalNeighbours {
         let n = p.len();
         let stress: Vec<[f64; 4]> = (0..n).into_par_iter().map(|i| p.stress(i)).collect();
         let volume: Vec<f64> = (0..n).into_par_iter().map(|i| p.mass[i] / p.rho[i]).collect();
-        let takes_part: Vec<bool> =
-            (0..n).map(|i| p.kind[i] == Kind::Solid && p.xi[i] > 0.0 && !p.is_broken(i)).collect();
+        let takes_part: Vec<bool> = (0..n).map(|i| p.kind[i] == Kind::Solid && p.state[i] == State::Intact).collect();
         let field = Field { x: &p.x, y: &p.y, volume: &volume, stress: &stress, takes_part: &takes_part };
         let found: Vec<Option<Failure>> = (0..n)
             .into_par_iter()
