@@ -27,7 +27,7 @@ pub fn check_particles(p: &Particles, step: u64, time: f64) -> Result<(), Diverg
                 && p.txx[i].is_finite()
                 && p.tyy[i].is_finite()
                 && p.txy[i].is_finite()
-                && (p.state[i] != State::Intact || p.rho[i] > 0.2 * p.rho0[i])
+                && (p.xi[i] == 0.0 || p.state[i] != State::Intact || p.rho[i] > 0.2 * p.rho0[i])
                 && p.rho[i] < 5.0 * p.rho0[i])
     });
     let Some(i) = bad else { return Ok(()) };
@@ -89,6 +89,9 @@ mod tests {
         assert!(err.message.contains("particle 2") && err.message.contains("outside [0.2, 5]"), "{}", err.message);
         p.xi[2] = 0.0;
         assert!(check_particles(&p, 3, 0.0).is_ok(), "a broken particle may thin out");
+        // So may one broken under `fracture.damaged: residual`, which keeps ξ = 1.
+        (p.xi[2], p.state[2]) = (1.0, State::Shear);
+        assert!(check_particles(&p, 3, 0.0).is_ok(), "a residual broken particle may thin out");
         p.rho[0] = 5.01 * p.rho0[0];
         let err = check_particles(&p, 3, 0.0).unwrap_err();
         assert!(err.message.contains("particle 0") && err.message.contains("density ratio"), "{}", err.message);
