@@ -224,6 +224,17 @@ mod tests {
         assert_eq!(m.particles.state[i], State::Fissure);
     }
 
+    /// The residual strength is named in the run's `active_effects`, and only under
+    /// `residual`.
+    #[test]
+    fn residual_strength_is_a_named_effect() {
+        let name = "residual_strength_mohr_coulomb".to_string();
+        let (m, _) = brittle_model(DamagedContact::Residual);
+        assert!(crate::solver::Effects::of(&m).names(&m).contains(&name));
+        let (c, _) = brittle_model(DamagedContact::Contact);
+        assert!(!crate::solver::Effects::of(&c).names(&c).contains(&name));
+    }
+
     /// Broken rock never pulls: a residual particle in tension returns to zero stress,
     /// the pressure's change kept in its shift.
     #[test]

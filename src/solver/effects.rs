@@ -229,6 +229,9 @@ impl Effects {
                 Coupling::Paper => "xi_coupling_paper",
                 Coupling::Pairwise => "xi_coupling_pairwise",
             });
+            if f.keeps_residual_strength() {
+                names.push("residual_strength_mohr_coulomb");
+            }
         }
         if !model.fissures.is_empty() {
             names.push("fissures_rfgm");
