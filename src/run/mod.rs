@@ -38,6 +38,16 @@ impl RunResult {
         }
     }
 
+    /// What the run says of itself: a stability run explains itself (e.g. "stable up to
+    /// max_factor", or which fissure slid at the start); otherwise the solver does.
+    pub fn message(&self) -> String {
+        self.stability
+            .as_ref()
+            .map(|s| s.message.clone())
+            .filter(|m| !m.is_empty())
+            .unwrap_or_else(|| self.outcome.message())
+    }
+
     /// The summary.json document.
     pub fn summary(&self, study: &Study) -> Value {
         let s = &self.solver;
@@ -53,7 +63,7 @@ impl RunResult {
         json!({
             "name": study.name,
             "status": self.status(),
-            "message": self.outcome.message(),
+            "message": self.message(),
             "scene": study.scene.kind_name(),
             "n_particles": p.len(),
             "n_solid": p.count(crate::sph::Kind::Solid),

@@ -157,14 +157,7 @@ pub fn record(
     let (status, message, summary, history) = match outcome {
         Ok(r) => {
             let summary = r.summary(&spec.study);
-            // A stability run explains itself (e.g. "stable up to max_factor");
-            // otherwise the solver does.
-            let message = r
-                .stability
-                .as_ref()
-                .map(|s| s.message.clone())
-                .filter(|m| !m.is_empty())
-                .unwrap_or_else(|| r.outcome.message());
+            let message = r.message();
             let history = with_run_index(spec.run_index, crate::run::tables::run_history(r)?);
             (r.status().to_string(), message, summary, Some(history))
         }

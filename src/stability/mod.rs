@@ -2,6 +2,7 @@
 //! reduction, both as a bracketing search over a factor F with a relaxation to
 //! equilibrium at every level.
 
+pub mod diagnose;
 pub mod failure;
 pub mod progress;
 pub mod search;

@@ -293,7 +293,10 @@ pub fn search(
     if verdict == Verdict::Failed {
         return result(
             RunStatus::UnstableAtStart,
-            format!("the slope is not stable at the starting factor {}", analysis.start),
+            match super::diagnose::sliding_fissure(solver) {
+                Some(why) => format!("the slope is not stable at the starting factor {}: {why}", analysis.start),
+                None => format!("the slope is not stable at the starting factor {}", analysis.start),
+            },
             None,
             Some(analysis.start),
             levels,

@@ -411,3 +411,17 @@ fn joint_contact_is_bit_identical_for_one_and_two_threads() {
     };
     assert!(run(1) == run(2), "1 and 2 threads differ");
 }
+
+/// A wedge on a cohesionless joint dipping 35° with φ_j = 30° slides at F = 1: the run
+/// is `unstable_at_start`, and its message names the fissure and why (steeper than its
+/// friction angle, no cohesion), as a user needs to act on it.
+#[test]
+fn unstable_at_start_names_the_sliding_fissure() {
+    let r = crate::common::run_study(
+        "studies/validation/planar_wedge.yaml",
+        &["fissures.cohesion=0", "run.max_steps=6000"],
+    );
+    let m = r.message();
+    assert_eq!(r.status(), "unstable_at_start", "{m}");
+    assert!(m.contains("fissure 0 (17.7 m long") && m.contains("steeper than its friction angle 30°"), "{m}");
+}
