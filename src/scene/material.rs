@@ -100,12 +100,13 @@ pub fn apply_heterogeneity(
 }
 
 /// RFGM step (3): solid particles within 1.1·dx of a fissure become fissure particles
-/// (ξ = 0 from the start).
-pub fn mark_fissures(p: &mut Particles, fissures: &[Fissure], dx: f64) {
+/// with mark `xi`: 0 as in the paper, or 1 when the band keeps the joint's strength
+/// (`fracture.damaged: residual`, physics::fracture).
+pub fn mark_fissures(p: &mut Particles, fissures: &[Fissure], dx: f64, xi: f64) {
     let marked = mark(fissures, &p.x, &p.y, dx);
     for (i, &m) in marked.iter().enumerate() {
         if m && p.kind[i] == Kind::Solid {
-            p.xi[i] = 0.0;
+            p.xi[i] = xi;
             p.state[i] = State::Fissure;
         }
     }

@@ -88,7 +88,8 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
             let bbox = [[body.x0, body.y0], [body.x1, body.y1]];
             let list =
                 crate::random::fissures::generate(spec, bbox, seed).map_err(|e| anyhow::anyhow!("fissures: {e}"))?;
-            material::mark_fissures(&mut particles, &list, dx);
+            let band_keeps_strength = study.fracture.is_some_and(|f| f.damaged == DamagedContact::Residual);
+            material::mark_fissures(&mut particles, &list, dx, if band_keeps_strength { 1.0 } else { 0.0 });
             list
         }
         None => Vec::new(),
@@ -106,15 +107,6 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
     });
     let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty())
         .then_some(FractureCoupling { coupling: fracture_spec.coupling, damaged: fracture_spec.damaged });
-    if fracture.is_some_and(|f| f.keeps_residual_strength()) {
-        // `residual`: the band keeps ξ = 1 and the joint's strength (physics::fracture);
-        // the pairs across the fissure line are cut all the same (solver/cuts.rs).
-        for i in 0..particles.len() {
-            if particles.state[i] == crate::sph::State::Fissure {
-                particles.xi[i] = 1.0;
-            }
-        }
-    }
     let joints = fracture.filter(FractureCoupling::keeps_contact).map(|_| joint_contact(study, &fracture_spec));
     let eos = match study.material.eos {
         Eos::Linear => EquationOfState::Linear,

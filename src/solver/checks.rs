@@ -12,9 +12,9 @@ pub struct Divergence {
 }
 
 /// The first (lowest-index) solid particle with a non-finite or absurd quantity. A
-/// damaged particle (broken or in a fissure band, ξ = 0 or under `fracture.damaged:
-/// residual`) may lose density freely: it carries no tension, and broken rock that spreads apart is not a
-/// numerical failure.
+/// damaged particle (broken or in a fissure band, with ξ = 0 or under
+/// `fracture.damaged: residual`) may lose density freely: it carries no tension, and
+/// broken rock that spreads apart is not a numerical failure.
 pub fn check_particles(p: &Particles, step: u64, time: f64) -> Result<(), Divergence> {
     let bad = (0..p.len()).into_par_iter().find_first(|&i| {
         p.kind[i] == Kind::Solid

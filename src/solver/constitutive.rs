@@ -137,8 +137,8 @@ pub fn mark_failed(model: &mut Model, i: usize, failure: Failure, time: f64, fac
     p.failed_at_factor[i] = factor;
     if let Some(dp) = residual {
         let (s, _) = dp.return_map(p.bulk[i], p.shear[i], [p.p[i], p.txx[i], p.tyy[i], p.txy[i]]);
-        p.p_shift[i] += s[0] - p.p[i];
-        [p.p[i], p.txx[i], p.tyy[i], p.txy[i]] = s;
+        let pressure = std::slice::from_mut(&mut p.p[i]);
+        apply_return(s, pressure, &mut p.txx[i], &mut p.tyy[i], &mut p.txy[i], &mut p.p_shift[i]);
         return;
     }
     p.xi[i] = 0.0;

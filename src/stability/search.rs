@@ -293,10 +293,11 @@ pub fn search(
     if verdict == Verdict::Failed {
         return result(
             RunStatus::UnstableAtStart,
-            match super::diagnose::sliding_fissure(solver) {
-                Some(why) => format!("the slope is not stable at the starting factor {}: {why}", analysis.start),
-                None => format!("the slope is not stable at the starting factor {}", analysis.start),
-            },
+            format!(
+                "the slope is not stable at the starting factor {}{}",
+                analysis.start,
+                super::diagnose::sliding_fissure(solver).map_or(String::new(), |why| format!(": {why}"))
+            ),
             None,
             Some(analysis.start),
             levels,

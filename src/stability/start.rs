@@ -45,10 +45,10 @@
 //! load: its levels start as they are.
 
 use crate::solver::Solver;
+use crate::sph::Kind;
 
 /// The scaled start moves no particle by more than this many spacings.
 pub const MAX_SHIFT: f64 = 0.1;
-use crate::sph::Kind;
 
 /// Scales the solver's displacement (solids) and stress (solids and fixed walls, which
 /// carry their own stress) by `r` about the reference positions; solid velocities are

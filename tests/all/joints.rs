@@ -91,7 +91,7 @@ fn blocks(s: &Setup) -> Blocks {
         }
     }
     m.fissures = vec![Fissure::from_centre(c[0], c[1], 4.0 * ll, s.alpha)];
-    scene::material::mark_fissures(&mut p, &m.fissures, DX);
+    scene::material::mark_fissures(&mut p, &m.fissures, DX, 0.0);
     m.particles = p;
     m.monitors.clear();
     m.external = vec![[0.0; 2]; m.particles.len()];
