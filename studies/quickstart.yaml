@@ -10,10 +10,14 @@
 # cases uses the same random draws (common random numbers).
 #
 # Fissure faces are frictional joints (fissures.friction_angle, default 30 deg;
-# fissures.cohesion, default 0; README "Joints"): 5 of the 6 runs end ok and one
-# `unstable_at_start` (with frictionless faces it was 4 of 6 `unstable_at_start`).
+# fissures.cohesion, default 0; README "Joints"), and the particles on a fissure are
+# rock with the fissure as a weak plane (fissures.band, default joint): 5 of the 6
+# runs end ok, SF 2.0-4.5 against 4.25 without fissures, and one
+# `unstable_at_start` (a cohesionless fissure dipping 51 deg daylights; the run's
+# error column names it). About 45 s on two cores.
 #
-# Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3)
+# Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3,
+# at most 10,000 steps a level)
 # so that it finishes quickly; for real numbers refine `scene.spacing`,
 # `analysis.tolerance` and `numerics.equilibrium_tolerance`. (The brittle IKSPH
 # material is available, `material.model: brittle`; at this coarse spacing its
@@ -52,7 +56,7 @@ numerics:
   damping: adaptive
   equilibrium_tolerance: 1.0e-3
 run:
-  max_steps: 4000
+  max_steps: 10000
 design:
   grid: {fissures.length.normal.mean: [4.0, 8.0]}
   replicates: 3

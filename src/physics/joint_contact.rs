@@ -2,8 +2,9 @@
 //!
 //! Which pairs: every *contact* pair of two solid particles (`fracture.damaged:
 //! contact`): pairs whose segment crosses a fissure (`solver/cuts.rs`), pairs with a
-//! particle of a fissure band (ξ = 0 from the start, Sec. 2.5.2) and pairs with a
-//! particle that has failed (Eq. 8–9). Pairs with walls keep the plain compressive
+//! particle that has failed (Eq. 8–9) and, under `fissures.band: void`, pairs with a
+//! particle of a fissure band (ξ = 0 from the start, Sec. 2.5.2; by default the band is
+//! rock with a weak plane, physics::weak_plane, and its uncut pairs are intact). Pairs with walls keep the plain compressive
 //! contact (walls stay frictionless).
 //!
 //! ## The law (per pair, forces per unit thickness)

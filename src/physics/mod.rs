@@ -26,4 +26,5 @@ pub mod plasticity;
 pub mod stress_rate;
 pub mod viscosity;
 pub mod walls;
+pub mod weak_plane;
 pub mod xsph;

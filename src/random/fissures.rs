@@ -268,6 +268,28 @@ pub struct Fissures {
     /// Cohesion c_j of the fissure faces (Pa).
     #[serde(default)]
     pub cohesion: f64,
+    /// What the particles on a fissure's trace are (`FissureBand`).
+    #[serde(default)]
+    pub band: FissureBand,
+}
+
+/// What the band of particles within 1.1·dx of a fissure's trace is (RFGM step 3).
+///
+/// Either way, pairs whose line crosses the trace are cut and interact only through
+/// the joint contact (physics::joint_contact).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FissureBand {
+    /// ξ = 1 and the joint's own strength: Drucker–Prager matched to c_j, φ_j, no
+    /// tension, ψ = 0 (default). **Deviation from the paper**, which sets ξ = 0: a band
+    /// with ξ = 0 keeps only pressure, i.e. it is a frictionless fluid one particle
+    /// wide, which drains out where the fissure daylights, never comes to rest (the
+    /// quickstart's levels ran into `run.max_steps` with its particles moving at
+    /// 1 m/s) and carries no shear along the joint however much it is pressed.
+    #[default]
+    Joint,
+    /// ξ = 0 as in the paper (Sec. 2.4): pressure only.
+    Void,
 }
 
 /// `fissures.friction_angle` when not given (degrees): a typical basic friction angle

@@ -14,6 +14,7 @@ fn spec(count: u64, length: Dist, dip: Dist, generator: FissureGenerator) -> Fis
         generator,
         friction_angle: 30.0,
         cohesion: 0.0,
+        band: FissureBand::Joint,
     }
 }
 

@@ -15,6 +15,7 @@ use crate::physics::fracture::FractureCoupling;
 use crate::physics::hourglass::HourglassControl;
 use crate::physics::joint_contact::{Coulomb, JointContact};
 use crate::physics::viscosity::MonaghanViscosity;
+use crate::random::fissures::FissureBand;
 use crate::solver::Model;
 use crate::solver::constitutive::Constitutive;
 use crate::solver::model::MonitorPoint;
@@ -88,8 +89,11 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
             let bbox = [[body.x0, body.y0], [body.x1, body.y1]];
             let list =
                 crate::random::fissures::generate(spec, bbox, seed).map_err(|e| anyhow::anyhow!("fissures: {e}"))?;
-            let band_keeps_strength = study.fracture.is_some_and(|f| f.damaged == DamagedContact::Residual);
-            material::mark_fissures(&mut particles, &list, dx, if band_keeps_strength { 1.0 } else { 0.0 });
+            let xi = match spec.band {
+                FissureBand::Joint => 1.0,
+                FissureBand::Void => 0.0,
+            };
+            material::mark_fissures(&mut particles, &list, dx, xi);
             list
         }
         None => Vec::new(),
@@ -108,6 +112,11 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
     let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty())
         .then_some(FractureCoupling { coupling: fracture_spec.coupling, damaged: fracture_spec.damaged });
     let joints = fracture.filter(FractureCoupling::keeps_contact).map(|_| joint_contact(study, &fracture_spec));
+    let fissure_band = study
+        .fissures
+        .as_ref()
+        .filter(|f| f.band == FissureBand::Joint && !fissures.is_empty())
+        .map(|f| Coulomb::new(f.friction_angle, f.cohesion));
     let eos = match study.material.eos {
         Eos::Linear => EquationOfState::Linear,
         Eos::MieGruneisen(mg) => EquationOfState::MieGruneisen { gamma: mg.gamma, b0: mg.b0, c0: mg.c0 },
@@ -150,6 +159,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         nonlocal_length: study.fracture.and_then(|f| f.nonlocal_length),
         fissures,
         joints,
+        fissure_band,
         heterogeneous: study.heterogeneity.is_some(),
         external,
         slip_velocity: Vec::new(),

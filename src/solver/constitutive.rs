@@ -3,7 +3,9 @@
 
 use super::Model;
 use crate::physics::fracture::{self, Failure, Strength};
+use crate::physics::joint_contact::Coulomb;
 use crate::physics::plasticity::DruckerPrager;
+use crate::physics::weak_plane;
 use crate::sph::{Particles, State};
 
 /// What the material does beyond elasticity.
@@ -64,13 +66,21 @@ pub fn correct(
     if !model.material_limits {
         return None;
     }
-    if model.particles.state[i] != State::Intact && model.fracture.is_some_and(|f| f.keeps_residual_strength()) {
-        // Broken, or in a fissure band, under `fracture.damaged: residual` (ξ stays 1).
-        let (s, _) = residual_strength(model, i).return_map(
-            model.particles.bulk[i],
-            model.particles.shear[i],
-            [p[0], *txx, *tyy, *txy],
-        );
+    if let Some(law) = model.fissure_band.filter(|_| model.particles.state[i] == State::Fissure) {
+        // Rock with the fissure as its weak plane: the plane first, then the rock's own
+        // strength below.
+        let f = model.strength_factor;
+        let law = Coulomb { tan_phi: law.tan_phi / f, cohesion: law.cohesion / f };
+        let pressure = p[0];
+        let stress = [*txx - pressure, *tyy - pressure, *txy, -*txx - *tyy - pressure];
+        let s = weak_plane::hold(stress, model.particles.joint_normal[i], law);
+        if s != stress {
+            let mean = -(s[0] + s[1] + s[3]) / 3.0;
+            apply_return([mean, s[0] + mean, s[1] + mean, s[2]], p, txx, tyy, txy, p_shift);
+        }
+    } else if let Some(held) = held_strength(model, i) {
+        // Broken rock under `fracture.damaged: residual` (ξ stays 1).
+        let (s, _) = held.return_map(model.particles.bulk[i], model.particles.shear[i], [p[0], *txx, *tyy, *txy]);
         apply_return(s, p, txx, tyy, txy, p_shift);
         return None;
     }
@@ -104,17 +114,19 @@ fn apply_return(s: [f64; 4], p: &mut [f64], txx: &mut f64, tyy: &mut f64, txy: &
     }
 }
 
-/// The strength of a broken or fissure-band particle under `fracture.damaged: residual`
-/// (physics::fracture, "What a damaged particle keeps"): Drucker–Prager matched to the
-/// residual c = 0, φ_r of broken rock, or to the joint's c_j, φ_j in a fissure band
-/// (both reduced by the strength-reduction factor), ψ = 0, no tension.
+/// The strength broken rock holds under `fracture.damaged: residual` (physics::fracture,
+/// "What a damaged particle keeps"): ξ = 1 and Drucker–Prager matched to c = 0, φ_r
+/// (reduced by the strength-reduction factor), ψ = 0, no tension. `None` for any other
+/// particle.
 #[inline]
-fn residual_strength(model: &Model, i: usize) -> DruckerPrager {
+fn held_strength(model: &Model, i: usize) -> Option<DruckerPrager> {
     let p = &model.particles;
-    let law = model.joints.as_ref().map(|j| if p.state[i] == State::Fissure { j.joint } else { j.residual });
-    let (tan_phi, c) = law.map_or((p.friction[i].tan(), 0.0), |l| (l.tan_phi, l.cohesion));
+    if !p.is_broken(i) || !model.fracture.is_some_and(|f| f.keeps_residual_strength()) {
+        return None;
+    }
+    let tan_phi = model.joints.as_ref().map_or(p.friction[i].tan(), |j| j.residual.tan_phi);
     let f = model.strength_factor;
-    DruckerPrager::matched(c / f, (tan_phi / f).atan(), 0.0, 0.0)
+    Some(DruckerPrager::matched(0.0, (tan_phi / f).atan(), 0.0, 0.0))
 }
 
 /// Eq. 8–9 for particle i's (reduced) strength on `stress` (its own, or averaged).
@@ -127,12 +139,13 @@ pub fn brittle_failure(model: &Model, i: usize, stress: [f64; 4]) -> Option<Fail
 /// Marks particle i as failed: ξ = 0 and no deviator (Eq. 6), or, under `fracture.damaged:
 /// residual`, ξ = 1 and its stress returned to the residual surface.
 pub fn mark_failed(model: &mut Model, i: usize, failure: Failure, time: f64, factor: f64) {
-    let residual = model.fracture.is_some_and(|f| f.keeps_residual_strength()).then(|| residual_strength(model, i));
     let p = &mut model.particles;
     p.state[i] = match failure {
         Failure::Tensile => State::Tensile,
         Failure::Shear => State::Shear,
     };
+    let residual = held_strength(model, i);
+    let p = &mut model.particles;
     p.failed_at[i] = time;
     p.failed_at_factor[i] = factor;
     if let Some(dp) = residual {
@@ -210,18 +223,40 @@ mod tests {
         assert_eq!((c.particles.xi[j], state(&c, j)), (0.0, [p0, 0.0, 0.0, 0.0]));
     }
 
-    /// `residual`: a fissure-band particle (ξ = 1) holds the joint's strength, here
-    /// c_j = 0, φ_j = 30°, not broken rock's φ_r = 35°, and is never judged by Eq. 8–9.
+    /// `fissures.band: joint`: a fissure-band particle (ξ = 1) is rock with the fissure
+    /// as its weak plane (physics::weak_plane), under either `fracture.damaged`, in a
+    /// Mohr–Coulomb rock as in a brittle one: under pressure p0 and shear τxy on a
+    /// horizontal joint, |τxy| is capped at c_j + p0·tan φ_j (φ_j = 30°, not broken
+    /// rock's 35°); the same shear on a 45° joint is a normal stress difference on that
+    /// plane's axes, and holds.
     #[test]
-    fn fissure_band_holds_the_joint_strength() {
-        let (p0, shear) = (1.0e6, 2.0e6);
-        let (mut m, i) = brittle_model(DamagedContact::Residual);
-        m.particles.state[i] = State::Fissure;
-        let (mut p, mut txx, mut tyy, mut txy, mut shift) = ([p0], 0.0, 0.0, shear, 0.0);
-        assert_eq!(correct(&m, i, &mut p, &mut txx, &mut tyy, &mut txy, &mut shift, 1.0), None);
-        let joint = 3.0 * alpha(30f64.to_radians()) * p0;
-        assert!((txy - joint).abs() < 1e-6 * joint, "{txy:.4e} vs {joint:.4e}");
-        assert_eq!(m.particles.state[i], State::Fissure);
+    fn fissure_band_holds_the_joint_strength_on_its_plane() {
+        let (p0, shear) = (1.0e6, 4.0e6);
+        for (damaged, constitutive) in [
+            (DamagedContact::Residual, Constitutive::Brittle),
+            (DamagedContact::Contact, Constitutive::Brittle),
+            (DamagedContact::Contact, Constitutive::MohrCoulomb),
+        ] {
+            let (mut m, i) = brittle_model(damaged);
+            m.constitutive = constitutive;
+            m.particles.state[i] = State::Fissure;
+            for c_j in [0.0, 2.0e5] {
+                m.fissure_band = Some(Coulomb::new(30.0, c_j));
+                m.particles.joint_normal[i] = [0.0, 1.0];
+                let (mut p, mut txx, mut tyy, mut txy, mut shift) = ([p0], 0.0, 0.0, shear, 0.0);
+                assert_eq!(correct(&m, i, &mut p, &mut txx, &mut tyy, &mut txy, &mut shift, 1.0), None);
+                let cap = c_j + p0 * 30f64.to_radians().tan();
+                assert!((txy - cap).abs() < 1e-6 * cap, "{damaged:?} {c_j}: {txy:.4e} vs {cap:.4e}");
+                assert!((p[0] - p0).abs() < 1e-6 && txx.abs() < 1e-6 && tyy.abs() < 1e-6);
+                assert_eq!(m.particles.state[i], State::Fissure);
+                // On a 45° joint the pure shear τxy is normal stress: σ_n = −p0 ± τxy.
+                let h = std::f64::consts::FRAC_1_SQRT_2;
+                m.particles.joint_normal[i] = [-h, h];
+                let (mut p, mut txx, mut tyy, mut txy) = ([p0], 0.0, 0.0, 0.5 * p0);
+                correct(&m, i, &mut p, &mut txx, &mut tyy, &mut txy, &mut shift, 1.0);
+                assert_eq!((p[0], txx, tyy, txy), (p0, 0.0, 0.0, 0.5 * p0));
+            }
+        }
     }
 
     /// The residual strength is named in the run's `active_effects`, and only under

@@ -236,6 +236,9 @@ impl Effects {
         if !model.fissures.is_empty() {
             names.push("fissures_rfgm");
         }
+        if model.fissure_band.is_some() {
+            names.push("fissure_band_joint_strength");
+        }
         if model.heterogeneous {
             names.push("heterogeneity_weibull");
         }

@@ -251,21 +251,46 @@ impl Solver {
         })
     }
 
-    /// Solid particles with no other particle within the kernel support: debris in free
-    /// flight (rock that came off the face, or fell past the end of the section and
-    /// falls for ever). Its acceleration is g and its motion ballistic, so counted in
-    /// the equilibrium criterion it would keep a body that is at rest from ever
-    /// converging (a fissured slope's levels ran to `run.max_steps` that way). It is
-    /// back in the body as soon as it lands on something.
+    /// Solid particles that the body does not hold: debris in free flight, with no other
+    /// particle within the kernel support (rock that came off the face, or fell past the
+    /// end of the section and falls for ever), and loose blocks of one particle, ξ = 1
+    /// but every pair within the support cut by a fissure (a sliver between a fissure
+    /// and the face, or between two fissures, that ravels down the face on the joint
+    /// contact alone). Counted in the equilibrium criterion, either keeps a body that is
+    /// at rest from ever converging: the first falls with g for ever, the second rolls
+    /// down a 60° face (the quickstart's levels ran to `run.max_steps` that way with
+    /// one such particle 6 m below where it started). Debris is back in the body as soon
+    /// as it lands on something; a loose block when it rests on a wall, or holds to one
+    /// of its first neighbours by an uncut pair. Broken particles (ξ = 0) touch by
+    /// contact alone by design and are never loose: a broken mass that still flows is
+    /// the body failing.
     pub fn debris(&self) -> Vec<bool> {
         let p = &self.model.particles;
         let support2 = self.model.kernel.support().powi(2);
+        let fc = self.model.fracture;
+        let (nl, cuts) = (&self.nl, &self.cuts);
         map_particles(p.len(), |i| {
-            p.kind[i] == Kind::Solid
-                && !self.nl.of(i).iter().any(|&j| {
-                    let j = j as usize;
-                    j != i && (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2) < support2
-                })
+            if p.kind[i] != Kind::Solid {
+                return false;
+            }
+            for k in nl.offsets[i]..nl.offsets[i + 1] {
+                let j = nl.indices[k] as usize;
+                if j == i || (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2) >= support2 {
+                    continue;
+                }
+                // A bond is an uncut pair of particles that were neighbours to begin with;
+                // a loose particle that rolls against new ones interacts with them fully
+                // (SPH), but the body does not hold it by that.
+                let was_neighbour = (p.x_ref[i] - p.x_ref[j]).powi(2) + (p.y_ref[i] - p.y_ref[j]).powi(2) < support2;
+                let cut = !cuts.is_empty() && cuts[k];
+                let held = fc.is_none_or(|f| {
+                    f.pair_mode(cut, p.xi[i], p.xi[j]) == PairMode::Full && (was_neighbour || p.kind[j] != Kind::Solid)
+                });
+                if held || p.xi[i] == 0.0 {
+                    return false;
+                }
+            }
+            true
         })
     }
 
@@ -440,5 +465,45 @@ impl Solver {
         let i = self.model.monitors[k].particle;
         let p = &self.model.particles;
         [p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::fracture::{Coupling, DamagedContact, FractureCoupling};
+    use crate::random::fissures::Fissure;
+
+    /// A plate whose free-end bottom corner particle a fissure cuts off: that particle
+    /// (and only it) is debris; broken (ξ = 0) particles touching the body never are.
+    #[test]
+    fn a_particle_that_fissures_cut_off_is_debris_and_a_broken_one_is_not() {
+        let study = crate::run::bench::plate_study(400);
+        let mut m = crate::scene::build(&study, 1).unwrap().model;
+        m.fracture = Some(FractureCoupling { coupling: Coupling::Pairwise, damaged: DamagedContact::Contact });
+        let p = &m.particles;
+        let solid = |i: &usize| p.kind[*i] == Kind::Solid;
+        let x_max = (0..p.len()).filter(solid).map(|i| p.x[i]).fold(f64::MIN, f64::max);
+        let y_min = (0..p.len()).filter(solid).map(|i| p.y[i]).fold(f64::MAX, f64::min);
+        let corner = (0..p.len()).find(|&i| solid(&i) && p.x[i] == x_max && p.y[i] == y_min).unwrap();
+        let (cx, cy) = (p.x[corner], p.y[corner]);
+        let before = Solver::new(m.clone()).debris();
+        assert!(before.iter().all(|&d| !d), "nothing is loose without the fissure");
+        // The line (x − x_max) − (y − y_min) = −0.6 dx separates the corner from every
+        // other lattice point (all at ≤ −dx in that measure).
+        let d = 0.6 * m.dx;
+        let (x0, y0, x1, y1) = (cx - d - 1.0, cy - 1.0, cx - d + 1.0, cy + 1.0);
+        m.fissures = vec![Fissure { x0, y0, x1, y1, length: (x1 - x0).hypot(y1 - y0), dip: 45.0 }];
+        let mut solver = Solver::new(m);
+        let debris = solver.debris();
+        let p = &solver.model.particles;
+        let loose: Vec<usize> = (0..p.len()).filter(|&i| debris[i]).collect();
+        assert_eq!(loose.len(), 1, "{loose:?}");
+        assert!(p.x[loose[0]] == cx && p.y[loose[0]] == cy);
+        // A broken particle in the body touches it by contact alone, and is not loose.
+        let inner =
+            (0..p.len()).find(|&i| p.kind[i] == Kind::Solid && p.x[i] < cx - 0.05 && p.y[i] > cy + 0.005).unwrap();
+        solver.model.particles.xi[inner] = 0.0;
+        assert!(!solver.debris()[inner]);
     }
 }

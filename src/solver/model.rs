@@ -6,7 +6,7 @@ use crate::physics::damping::Damping;
 use crate::physics::eos::EquationOfState;
 use crate::physics::fracture::FractureCoupling;
 use crate::physics::hourglass::HourglassControl;
-use crate::physics::joint_contact::JointContact;
+use crate::physics::joint_contact::{Coulomb, JointContact};
 use crate::physics::viscosity::MonaghanViscosity;
 use crate::random::fissures::Fissure;
 use crate::sph::{Kernel, Particles};
@@ -57,6 +57,9 @@ pub struct Model {
     /// Frictional contact of fissure faces and broken rock, with its per-pair shear
     /// history (`None` without `fracture.damaged: contact`).
     pub joints: Option<JointContact>,
+    /// The strength a fissure band's particles hold (`fissures.band: joint`: the joint's
+    /// c_j, φ_j with ξ = 1); `None` for `void` (ξ = 0) or without fissures.
+    pub fissure_band: Option<Coulomb>,
     /// Roller walls: the solid's velocity extrapolated onto each wall particle (its
     /// tangential part is what the wall "moves" with for velocity gradients); empty
     /// until the first wall pass.

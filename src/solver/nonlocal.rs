@@ -60,7 +60,13 @@ impl NonlocalNeighbours {
         let n = p.len();
         let stress: Vec<[f64; 4]> = (0..n).into_par_iter().map(|i| p.stress(i)).collect();
         let volume: Vec<f64> = (0..n).into_par_iter().map(|i| p.mass[i] / p.rho[i]).collect();
-        let takes_part: Vec<bool> = (0..n).map(|i| p.kind[i] == Kind::Solid && p.state[i] == State::Intact).collect();
+        // Intact rock, and a fissure band that is rock with a weak plane (ξ = 1).
+        let takes_part: Vec<bool> = (0..n)
+            .map(|i| {
+                p.kind[i] == Kind::Solid
+                    && (p.state[i] == State::Intact || (p.state[i] == State::Fissure && p.xi[i] == 1.0))
+            })
+            .collect();
         let field = Field { x: &p.x, y: &p.y, volume: &volume, stress: &stress, takes_part: &takes_part };
         let found: Vec<Option<Failure>> = (0..n)
             .into_par_iter()

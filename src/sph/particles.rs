@@ -85,6 +85,9 @@ pub struct Particles {
     pub tensile: Vec<f64>,
     /// Pressure offset from plastic volume change and cut-offs: p = EOS(ρ, e) + p_shift.
     pub p_shift: Vec<f64>,
+    /// Unit normal of the fissure a band particle lies on (physics::weak_plane); [0, 0]
+    /// for every other particle.
+    pub joint_normal: Vec<[f64; 2]>,
 }
 
 impl Particles {
@@ -127,6 +130,7 @@ impl Particles {
         self.dilation.push(0.0);
         self.tensile.push(f64::INFINITY);
         self.p_shift.push(0.0);
+        self.joint_normal.push([0.0, 0.0]);
     }
 
     pub fn is_solid(&self, i: usize) -> bool {
@@ -199,5 +203,6 @@ impl Particles {
         apply(&mut self.dilation, order);
         apply(&mut self.tensile, order);
         apply(&mut self.p_shift, order);
+        apply(&mut self.joint_normal, order);
     }
 }

@@ -6,13 +6,17 @@ use crate::physics::joint_contact::NO_FISSURE;
 use crate::solver::Solver;
 
 /// Slip along a fissure below this many spacings is not named (elastic shear of the
-/// joint, or a few particles settling).
+/// joint, or a few particles settling)...
 pub const NAMED_SLIP: f64 = 0.5;
+/// ...nor below this fraction of the collapse threshold (the level stops once the crest
+/// has moved that far, so a block's slip by then is about the threshold).
+pub const NAMED_SLIP_OF_COLLAPSE: f64 = 0.5;
 
 /// The fissure with the largest slip between the particles of the pairs it cuts, when
-/// that slip exceeds `NAMED_SLIP`·dx: its number (in generation order), geometry, slip,
-/// and whether its dip alone explains the slide (steeper than φ_j with no cohesion).
-pub fn sliding_fissure(solver: &Solver) -> Option<String> {
+/// that slip exceeds the smaller of `NAMED_SLIP`·dx and `NAMED_SLIP_OF_COLLAPSE`·`collapse`
+/// (the collapse threshold, m): its number (in generation order), geometry, slip, and
+/// whether its dip alone explains the slide (steeper than φ_j with no cohesion).
+pub fn sliding_fissure(solver: &Solver, collapse: f64) -> Option<String> {
     let m = &solver.model;
     let jc = m.joints.as_ref()?;
     let p = &m.particles;
@@ -32,7 +36,7 @@ pub fn sliding_fissure(solver: &Solver) -> Option<String> {
         }
     }
     let (k, &most) = slip.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
-    if most < NAMED_SLIP * m.dx {
+    if most < (NAMED_SLIP * m.dx).min(NAMED_SLIP_OF_COLLAPSE * collapse) {
         return None;
     }
     let f = &m.fissures[k];

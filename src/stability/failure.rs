@@ -9,6 +9,13 @@
 //! reached. (Under strength reduction gravity stays at 1, so u_el = u_geo.) δ is sampled
 //! during the relaxation (`trace`, about 200 samples over `run.max_steps`).
 //!
+//! **Less the scaled start's own jump.** A level that starts from the last stable state
+//! scaled by r = F_new/F_old (`stability::start`) scales that state's inelastic
+//! displacement δ₀ by r as well, so δ jumps by up to (r − 1)·δ₀ before the level has
+//! moved at all. That jump is subtracted from the level's δ: the quickstart's level at
+//! F = 2 began at δ = 0.39 m from a stable 0.29 m at F = 1.5 and was called `runaway`
+//! against 0.02·H = 0.4 m after 20 steps, while the crest was coming to rest.
+//!
 //! **Verdict.** With d = `analysis.collapse_displacement`·H and c =
 //! `analysis.creep_displacement`·H (H the slope height), and the increments Δ₄ (last
 //! quarter of the samples) and Δ₃ (the quarter before), a level has **failed** when

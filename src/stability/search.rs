@@ -148,6 +148,11 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         t.next_level();
     }
     let start_factor = factor_of(solver, c.kind);
+    let has_monitor = !solver.model.monitors.is_empty();
+    let crest = 0;
+    let raw =
+        |s: &Solver, u_el: Option<[f64; 2]>| u_el.map_or(0.0, |u| failure::inelastic(s.monitor_displacement(crest), u));
+    let before = raw(solver, if has_monitor { c.reference(solver) } else { None });
     if c.scaled_start && c.kind == FactorKind::Gravity && c.elastic.is_some() && start_factor > 0.0 {
         start::scale_state(solver, f / start_factor);
     }
@@ -156,10 +161,11 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     solver.state_changed();
     let start_ratio = solver.unbalanced_force_ratio();
     let step0 = solver.step;
-    let has_monitor = !solver.model.monitors.is_empty();
-    let crest = 0;
     let reference = if has_monitor { c.reference(solver) } else { None };
-    let delta = |s: &Solver| reference.map_or(0.0, |u_el| failure::inelastic(s.monitor_displacement(crest), u_el));
+    // What the scaled start itself did to the crest's inelastic displacement (it scales
+    // the inelastic part by r too); not movement of this level (stability::failure).
+    let jump = (raw(solver, reference) - before).max(0.0);
+    let delta = |s: &Solver| (raw(s, reference) - jump).max(0.0);
     let mut trace = Vec::new();
     let mut runaway = false;
     let outcome = relax::relax_while(
@@ -296,7 +302,8 @@ pub fn search(
             format!(
                 "the slope is not stable at the starting factor {}{}",
                 analysis.start,
-                super::diagnose::sliding_fissure(solver).map_or(String::new(), |why| format!(": {why}"))
+                super::diagnose::sliding_fissure(solver, criterion.threshold)
+                    .map_or(String::new(), |why| format!(": {why}"))
             ),
             None,
             Some(analysis.start),
