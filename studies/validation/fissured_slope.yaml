@@ -6,8 +6,8 @@
 # (fracture.damaged: residual), strength reduction from F = 1 (gravity increase cannot
 # fail this frictional mass: its plastic gravity factor is about 66), judged on the
 # stress averaged over the critical distance l = 1 m (fracture.nonlocal_length;
-# K_Ic = st*sqrt(pi*l) = 0.83 MPa*sqrt(m), a rock-mass figure). SF 3.172 at dx = 0.5 m,
-# 3.484 at 0.25 m (+9.9%; README "Crack-tip strength").
+# K_Ic = st*sqrt(pi*l) = 0.83 MPa*sqrt(m), a rock-mass figure). SF 3.406 at dx = 0.5 m,
+# 3.609 at 0.25 m (+6.0%; README "Crack-tip strength").
 #   nice -n 10 cargo run --release -- run studies/validation/fissured_slope.yaml --threads 1
 #   ... --set scene.spacing=0.25                                         (halved)
 #   ... --set fracture.nonlocal_length=null [--set scene.spacing=0.25]   (local, the paper's)
