@@ -13,8 +13,11 @@ pub struct Divergence {
 
 /// The first (lowest-index) solid particle with a non-finite or absurd quantity. A
 /// damaged particle (broken or in a fissure band, with ξ = 0 or under
-/// `fracture.damaged: residual`) may lose density freely: it carries no tension, and
-/// broken rock that spreads apart is not a numerical failure.
+/// `fracture.damaged: residual`) and a cohesionless one (c = 0: its Drucker–Prager apex
+/// is at zero stress) may lose density freely: they carry no tension, and broken rock
+/// or sand that spreads apart is not a numerical failure (a cohesionless vertical cut
+/// collapsing onto its toe ended `diverged` at t = 4.1 s with a thinning surface
+/// particle at ρ = 0.2 ρ0).
 pub fn check_particles(p: &Particles, step: u64, time: f64) -> Result<(), Divergence> {
     let bad = (0..p.len()).into_par_iter().find_first(|&i| {
         p.kind[i] == Kind::Solid
@@ -27,7 +30,10 @@ pub fn check_particles(p: &Particles, step: u64, time: f64) -> Result<(), Diverg
                 && p.txx[i].is_finite()
                 && p.tyy[i].is_finite()
                 && p.txy[i].is_finite()
-                && (p.xi[i] == 0.0 || p.state[i] != State::Intact || p.rho[i] > 0.2 * p.rho0[i])
+                && (p.xi[i] == 0.0
+                    || p.state[i] != State::Intact
+                    || p.cohesion[i] == 0.0
+                    || p.rho[i] > 0.2 * p.rho0[i])
                 && p.rho[i] < 5.0 * p.rho0[i])
     });
     let Some(i) = bad else { return Ok(()) };

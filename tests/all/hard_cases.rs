@@ -107,3 +107,65 @@ fn brittle_rock_without_tension_or_very_heterogeneous_cracks_and_says_so() {
         assert!(s.cracks_tensile + s.cracks_shear > 0, "{sets:?}: no cracks");
     }
 }
+
+/// A long run after collapse (issue 14 §2): a cohesionless vertical cut (c = 0,
+/// φ = 30°) run dynamically for 10 s (`analysis.method: none`, `run.until: {end_time:
+/// 10}`). On a 5 m foundation with a 20 m toe flat the rock slumps onto the toe and
+/// comes to rest as a heap inside the section, every particle finite and above the
+/// base. Without a toe (base 0) part of the heap falls past the section's end for ever:
+/// still `ok` (it ended `diverged` at t = 4.1 s when a thinning surface particle of the
+/// cohesionless sand reached ρ = 0.2 ρ0), and only particles beyond the end are below
+/// the base.
+#[test]
+fn a_collapsed_cut_run_on_for_ten_seconds_comes_to_rest_on_its_toe() {
+    let dynamic =
+        ["material.cohesion=0.0", "material.friction_angle=30.0", "analysis.method=none", "run.until={end_time: 10.0}"];
+    let on_toe: Vec<&str> =
+        ["scene.spacing=1.0", "scene.base=5.0", "scene.toe=20.0"].into_iter().chain(dynamic).collect();
+    let r = run_study(CUT, &on_toe);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    check_state(&r, 1.0);
+    let p = &r.solver.model.particles;
+    let solid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
+    let fastest = solid.iter().map(|&i| p.vx[i].hypot(p.vy[i])).fold(0.0, f64::max);
+    assert!(fastest < 0.1, "still moving at {fastest:.3} m/s after 10 s");
+    let moved = solid.iter().filter(|&&i| p.x_ref[i] - p.x[i] > 2.0).count();
+    assert!(moved > 20, "only {moved} particles slumped toward the toe");
+    assert!(solid.iter().all(|&i| p.x[i] > 0.0), "a particle left the section over the toe");
+
+    let no_toe: Vec<&str> = ["scene.spacing=1.0"].into_iter().chain(dynamic).collect();
+    let r = run_study(CUT, &no_toe);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let p = &r.solver.model.particles;
+    for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid) {
+        assert!(p.x[i].is_finite() && p.y[i].is_finite() && p.rho[i].is_finite(), "particle {i} not finite");
+        assert!(
+            p.y[i] > -0.5 || p.x[i] < 0.0,
+            "particle {i} below the base inside the section: ({}, {})",
+            p.x[i],
+            p.y[i]
+        );
+    }
+}
+
+/// Dense, overlapping fissures (issue 14 §2): the quickstart's slope cut by 40 fissures
+/// of about 8 m (it ships 6; in Table 1's C4, 40 fissures of 20 m share a 509 × 486 m
+/// box, so this is far denser): most particles lie in a fissure band, the joints cross
+/// each other, and the run still ends with an answer, here `unstable_at_start` naming
+/// the fissure a block slid on, with a finite state.
+#[test]
+fn dense_overlapping_fissures_end_with_an_answer() {
+    let r = run_study(
+        "studies/quickstart.yaml",
+        &["design=null", "fissures.count=40", "fissures.length.normal.mean=8.0", "run.max_steps=4000"],
+    );
+    assert!(matches!(r.status().as_str(), "ok" | "unstable_at_start"), "{}: {}", r.status(), r.outcome.message());
+    check_state(&r, 1.0);
+    let p = &r.solver.model.particles;
+    let solid = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).count();
+    let band = (0..p.len()).filter(|&i| p.state[i] == iksph::sph::State::Fissure).count();
+    assert!(2 * band > solid, "{band} of {solid} particles in a band: not dense");
+    if r.status() == "unstable_at_start" {
+        assert!(r.message().contains("fissure "), "{}", r.message());
+    }
+}
