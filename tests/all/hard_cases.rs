@@ -169,3 +169,28 @@ fn dense_overlapping_fissures_end_with_an_answer() {
         assert!(r.message().contains("fissure "), "{}", r.message());
     }
 }
+
+/// The cut held just below and just above its collapse factor (issue 14 §2; the search
+/// brackets it in 2.219–2.234 at this spacing): started directly at 0.99× (2.20) it
+/// stands, `no_failure`, with its crest well short of collapse; at 1.01× (2.25) it
+/// runs away, `unstable_at_start`. The verdict does not depend on reaching the factor
+/// by the search's path or in one jump from the elastic state.
+#[test]
+fn the_cut_held_just_below_and_above_its_collapse_factor() {
+    let held = |f: &str| {
+        let sets = [
+            "scene.spacing=1.0".to_string(),
+            format!("analysis.start={f}"),
+            format!("analysis.max_factor={f}01"),
+            "analysis.step=1.0".to_string(),
+        ];
+        run_study(CUT, &sets.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    let below = held("2.20");
+    assert_eq!(below.status(), "no_failure", "{}", below.message());
+    check_state(&below, 1.0);
+    let above = held("2.25");
+    assert_eq!(above.status(), "unstable_at_start", "{}", above.message());
+    check_state(&above, 1.0);
+    assert_eq!(above.stability.as_ref().and_then(|s| s.sf_high), Some(2.25));
+}
