@@ -132,18 +132,34 @@ fn column(study: &Study, solver: &Solver, body: &Body, f: &mut Map<String, Value
 /// "every particle has a neighbour within 2h", passed a plate broken in two). The plate
 /// counts as intact below `INTACT_STRETCH`.
 fn max_bond_stretch(solver: &Solver) -> f64 {
-    let p = &solver.model.particles;
-    let dx = solver.model.dx;
-    let bonds = crate::sph::NeighbourList::build(&p.x_ref, &p.y_ref, 1.01 * dx, 0.0);
-    (0..p.len())
-        .filter(|&i| p.kind[i] == Kind::Solid)
-        .flat_map(|i| bonds.of(i).iter().map(move |&j| (i, j as usize)))
-        .filter(|&(_, j)| p.kind[j] == Kind::Solid)
-        .map(|(i, j)| {
+    LatticeBonds::of(solver).most_stretched(solver).0
+}
+
+/// The lattice bonds of a body: pairs of solid particles that started one spacing apart.
+pub struct LatticeBonds(Vec<(usize, usize)>);
+
+impl LatticeBonds {
+    pub fn of(solver: &Solver) -> LatticeBonds {
+        let p = &solver.model.particles;
+        let bonds = crate::sph::NeighbourList::build(&p.x_ref, &p.y_ref, 1.01 * solver.model.dx, 0.0);
+        LatticeBonds(
+            (0..p.len())
+                .filter(|&i| p.kind[i] == Kind::Solid)
+                .flat_map(|i| bonds.of(i).iter().map(move |&j| (i, j as usize)))
+                .filter(|&(i, j)| j > i && p.kind[j] == Kind::Solid)
+                .collect(),
+        )
+    }
+
+    /// The largest stretch now and the bond (i, j) that has it.
+    pub fn most_stretched(&self, solver: &Solver) -> (f64, usize, usize) {
+        let p = &solver.model.particles;
+        self.0.iter().fold((0.0, 0, 0), |best, &(i, j)| {
             let now = (p.x[i] - p.x[j]).hypot(p.y[i] - p.y[j]);
-            now / (p.x_ref[i] - p.x_ref[j]).hypot(p.y_ref[i] - p.y_ref[j])
+            let stretch = now / (p.x_ref[i] - p.x_ref[j]).hypot(p.y_ref[i] - p.y_ref[j]);
+            if stretch > best.0 { (stretch, i, j) } else { best }
         })
-        .fold(0.0, f64::max)
+    }
 }
 
 /// Bond stretch below which the plate is intact (`max_bond_stretch`).

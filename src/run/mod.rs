@@ -170,6 +170,22 @@ pub fn execute_watched(study: &Study, seed: u64, watch: Watch) -> anyhow::Result
                 },
             }
         }
+        (None, Until::EndTime(t)) if matches!(study.scene, Scene::Plate(_)) => {
+            // An elastic plate that tears apart is the tensile instability (Swegle et
+            // al. 1995), not a result: watched at every history row, it ends the run
+            // `diverged`, naming where and when.
+            let bonds = figures::LatticeBonds::of(&solver);
+            let mut torn = None;
+            let outcome = relax::run_until_while(&mut solver, t, study.run.max_steps, every, |s| {
+                relax::record(s, &mut history, &figures::row(study, s));
+                let (stretch, i, j) = bonds.most_stretched(s);
+                if stretch >= figures::INTACT_STRETCH {
+                    torn = Some(tensile_instability(s, stretch, (i, j)));
+                }
+                torn.is_none()
+            });
+            torn.map_or(outcome, RunOutcome::Diverged)
+        }
         (None, Until::EndTime(t)) => relax::run_until(&mut solver, t, study.run.max_steps, every, |s| {
             relax::record(s, &mut history, &figures::row(study, s))
         }),
@@ -187,4 +203,23 @@ pub fn execute_watched(study: &Study, seed: u64, watch: Watch) -> anyhow::Result
         stability: stab,
         wall_seconds: started.elapsed().as_secs_f64(),
     })
+}
+
+/// What a torn elastic body reports: the step, the bond and its stretch.
+fn tensile_instability(s: &Solver, stretch: f64, (i, j): (usize, usize)) -> crate::solver::checks::Divergence {
+    let p = &s.model.particles;
+    crate::solver::checks::Divergence {
+        step: s.step,
+        time: s.time,
+        message: format!(
+            "step {} (t = {:.6e} s): tensile instability: the lattice bond of particles {i} and {j} (at ({:.4}, {:.4}) and ({:.4}, {:.4})) is stretched {stretch:.2}× (intact below {}); the elastic body is tearing apart numerically, which numerics.artificial_stress (Gray et al. 2001) suppresses",
+            s.step,
+            s.time,
+            p.x_ref[i],
+            p.y_ref[i],
+            p.x_ref[j],
+            p.y_ref[j],
+            figures::INTACT_STRETCH
+        ),
+    }
 }

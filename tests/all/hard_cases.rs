@@ -194,3 +194,20 @@ fn the_cut_held_just_below_and_above_its_collapse_factor() {
     check_state(&above, 1.0);
     assert_eq!(above.stability.as_ref().and_then(|s| s.sf_high), Some(2.25));
 }
+
+/// The oscillating plate with artificial stress and hourglass control off (issue 14
+/// §2): the tensile instability tears the elastic plate apart within a tenth of a
+/// period, and the run says so (`diverged`, naming the step, the bond and its stretch)
+/// instead of passing off a period. (With hourglass control on and artificial stress
+/// off the shipped plate stays intact: largest bond stretch 1.10, period −1.2%.)
+#[test]
+fn the_plate_without_artificial_stress_reports_the_tensile_instability() {
+    let r = run_study(
+        "studies/validation/oscillating_plate.yaml",
+        &["numerics.artificial_stress=0.0", "numerics.hourglass=0.0"],
+    );
+    assert_eq!(r.status(), "diverged", "{}", r.message());
+    let m = r.message();
+    assert!(m.contains("tensile instability") && m.contains("step ") && m.contains("stretched"), "{m}");
+    assert!(r.solver.time < 0.1 * 0.254, "detected at t = {} s", r.solver.time);
+}
