@@ -280,9 +280,10 @@ pub struct Fissures {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum FissureBand {
-    /// ξ = 1 and the joint's own strength: Drucker–Prager matched to c_j, φ_j, no
-    /// tension, ψ = 0 (default). **Deviation from the paper**, which sets ξ = 0: a band
-    /// with ξ = 0 keeps only pressure, i.e. it is a frictionless fluid one particle
+    /// ξ = 1: rock with the fissure as its weak plane (physics::weak_plane): the rock's
+    /// own strength, and on the fissure's plane no tension and the joint's Coulomb
+    /// strength c_j, φ_j (default). **Deviation from the paper**, which sets ξ = 0: a
+    /// band with ξ = 0 keeps only pressure, i.e. it is a frictionless fluid one particle
     /// wide, which drains out where the fissure daylights, never comes to rest (the
     /// quickstart's levels ran into `run.max_steps` with its particles moving at
     /// 1 m/s) and carries no shear along the joint however much it is pressed.
