@@ -37,12 +37,9 @@
 //! jump onto the neighbours is what cascades a brittle failure through a whole slope
 //! (README, "The paper's simple slope"). This is the residual Mohr–Coulomb strength of
 //! issue 11 §3, the continuum form of broken rock's friction. It is still counted and
-//! drawn as a crack of its mode. The fissure band (Sec. 2.5.2) likewise keeps ξ = 1
-//! and holds the joint's strength (c_j, φ_j, no tension) rather than pressure only: the
-//! pairs across the fissure line are cut and interact through the frictional joint
-//! contact all the same (`solver/cuts.rs`), so the band is the joint's filling, not a
-//! fluid layer two spacings wide whose ends concentrate stress. Deviation from the
-//! paper, whose band has ξ = 0.
+//! drawn as a crack of its mode. (The fissure band, Sec. 2.5.2, is a separate choice,
+//! `fissures.band`: by default rock with the fissure as its weak plane, ξ = 1,
+//! physics::weak_plane; `void` is the paper's ξ = 0.)
 
 use serde::{Deserialize, Serialize};
 

@@ -57,8 +57,9 @@ pub struct Model {
     /// Frictional contact of fissure faces and broken rock, with its per-pair shear
     /// history (`None` without `fracture.damaged: contact`).
     pub joints: Option<JointContact>,
-    /// The strength a fissure band's particles hold (`fissures.band: joint`: the joint's
-    /// c_j, φ_j with ξ = 1); `None` for `void` (ξ = 0) or without fissures.
+    /// The joint strength c_j, φ_j a fissure band's particles hold on their fissure's
+    /// plane (`fissures.band: joint`, ξ = 1, physics::weak_plane); `None` for `void`
+    /// (ξ = 0) or without fissures.
     pub fissure_band: Option<Coulomb>,
     /// Roller walls: the solid's velocity extrapolated onto each wall particle (its
     /// tangential part is what the wall "moves" with for velocity gradients); empty
