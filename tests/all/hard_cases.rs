@@ -49,7 +49,7 @@ fn time_step_at_the_cfl_limit_is_stable_and_beyond_it_refused() {
 }
 
 /// Eight particles per height: coarse, still an answer, on the safe side of the
-/// reference (SPH overestimates N at coarse spacing: 4.35 / 4.11 / 3.92 at 10 / 20 / 40).
+/// reference (SPH overestimates N at coarse spacing: 4.35 / 4.11 / 3.80 at 10 / 20 / 40).
 #[test]
 fn very_coarse_cut_still_answers() {
     let r = run_study(CUT, &["scene.spacing=1.25"]);
