@@ -157,14 +157,6 @@ impl JointState {
     }
 }
 
-/// The unit normal of a fissure (un-oriented).
-#[inline]
-fn fissure_normal(f: &Fissure) -> [f64; 2] {
-    let (dx, dy) = (f.x1 - f.x0, f.y1 - f.y0);
-    let len = dx.hypot(dy);
-    if len > 0.0 { [-dy / len, dx / len] } else { [0.0, 1.0] }
-}
-
 /// The geometry of one contact pair.
 #[derive(Debug, Clone, Copy)]
 pub struct PairFrame {
@@ -200,7 +192,7 @@ impl JointContact {
         let [dx, dy, r] = rij;
         let cut = self.state.fissure.get(k).copied().unwrap_or(NO_FISSURE);
         let (n, rn) = if cut != NO_FISSURE {
-            let n0 = fissure_normal(&fissures[cut as usize]);
+            let n0 = fissures[cut as usize].normal();
             let d = dx * n0[0] + dy * n0[1];
             if d < 0.0 { ([-n0[0], -n0[1]], -d) } else { (n0, d) }
         } else {

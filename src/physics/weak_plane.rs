@@ -49,16 +49,15 @@ pub fn hold(stress: [f64; 4], n: [f64; 2], law: Coulomb) -> [f64; 4] {
     [sxx, syy, sxy, szz]
 }
 
-/// The unit normal of the segment (x0, y0)–(x1, y1).
-pub fn normal_of(x0: f64, y0: f64, x1: f64, y1: f64) -> [f64; 2] {
-    let (dx, dy) = (x1 - x0, y1 - y0);
-    let len = dx.hypot(dy);
-    [-dy / len, dx / len]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The unit normal of a plane along (dx, dy).
+    fn normal_of(dx: f64, dy: f64) -> [f64; 2] {
+        let len = dx.hypot(dy);
+        [-dy / len, dx / len]
+    }
 
     fn traction(s: [f64; 4], n: [f64; 2]) -> (f64, f64) {
         let [nx, ny] = n;
@@ -74,7 +73,7 @@ mod tests {
     fn shear_on_the_plane_is_capped_by_coulomb() {
         let sigma = 1.0e6;
         let s = [0.0, -sigma, 0.0, -0.25 * sigma];
-        let n = normal_of(0.0, 0.0, 1.0, 1.0);
+        let n = normal_of(1.0, 1.0);
         let (sn0, tau0) = traction(s, n);
         assert!((sn0 + 0.5 * sigma).abs() < 1e-6 && (tau0.abs() - 0.5 * sigma).abs() < 1e-6);
         let held = hold(s, n, Coulomb::new(30.0, 0.0));
@@ -97,7 +96,7 @@ mod tests {
         // Steep joint (85°) under the same stress: τ = 0.8e6·sin85·cos85 = 0.0695e6 against
         // a cap of −σ_n·tan 30° = 0.206e6·0.577 = 0.119e6: holds (at 80° it would slip,
         // 0.137e6 against 0.129e6).
-        let n = normal_of(0.0, 0.0, 85f64.to_radians().cos(), 85f64.to_radians().sin());
+        let n = normal_of(85f64.to_radians().cos(), 85f64.to_radians().sin());
         let (sn, tau) = traction(s, n);
         assert!(tau.abs() < -sn * 30f64.to_radians().tan());
         assert_eq!(hold(s, n, Coulomb::new(30.0, 0.0)), s);

@@ -41,6 +41,23 @@ impl Fissure {
         let (hx, hy) = (0.5 * length * c, 0.5 * length * s);
         Fissure { x0: cx - hx, y0: cy - hy, x1: cx + hx, y1: cy + hy, length, dip }
     }
+
+    /// Distance from (x, y) to the segment.
+    pub fn distance_to(&self, x: f64, y: f64) -> f64 {
+        let (dx, dy) = (self.x1 - self.x0, self.y1 - self.y0);
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 { (((x - self.x0) * dx + (y - self.y0) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        ((x - self.x0 - t * dx).powi(2) + (y - self.y0 - t * dy).powi(2)).sqrt()
+    }
+
+    /// The unit normal (−t_y, t_x) of the segment's direction t from end 0 to end 1
+    /// (un-oriented for the joint's purposes).
+    #[inline]
+    pub fn normal(&self) -> [f64; 2] {
+        let (dx, dy) = (self.x1 - self.x0, self.y1 - self.y0);
+        let len = dx.hypot(dy);
+        if len > 0.0 { [-dy / len, dx / len] } else { [0.0, 1.0] }
+    }
 }
 
 /// Upper bound on N, so a mistyped density is an error rather than an allocation.

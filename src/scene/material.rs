@@ -1,6 +1,5 @@
 //! Elastic constants from the study's (E, ν): K = E/(3(1−2ν)), G = E/(2(1+ν)).
 
-use crate::physics::weak_plane;
 use crate::random::fissures::{Fissure, mark};
 use crate::random::weibull::{Positions, heterogeneous_fields};
 use crate::sph::{Kind, Particles, State};
@@ -110,20 +109,14 @@ pub fn mark_fissures(p: &mut Particles, fissures: &[Fissure], dx: f64, xi: f64) 
         if m && p.kind[i] == Kind::Solid {
             p.xi[i] = xi;
             p.state[i] = State::Fissure;
+            let (x, y) = (p.x[i], p.y[i]);
             let nearest = fissures
                 .iter()
-                .min_by(|a, b| distance(a, p.x[i], p.y[i]).total_cmp(&distance(b, p.x[i], p.y[i])))
+                .min_by(|a, b| a.distance_to(x, y).total_cmp(&b.distance_to(x, y)))
                 .expect("a marked particle has a fissure");
-            p.joint_normal[i] = weak_plane::normal_of(nearest.x0, nearest.y0, nearest.x1, nearest.y1);
+            p.joint_normal[i] = nearest.normal();
         }
     }
-}
-
-/// Distance from (x, y) to the fissure's segment.
-fn distance(f: &Fissure, x: f64, y: f64) -> f64 {
-    let (dx, dy) = (f.x1 - f.x0, f.y1 - f.y0);
-    let t = (((x - f.x0) * dx + (y - f.y0) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
-    (x - f.x0 - t * dx).hypot(y - f.y0 - t * dy)
 }
 
 #[cfg(test)]

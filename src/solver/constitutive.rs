@@ -139,8 +139,7 @@ pub fn brittle_failure(model: &Model, i: usize, stress: [f64; 4]) -> Option<Fail
 /// Marks particle i as failed: ξ = 0 and no deviator (Eq. 6), or, under `fracture.damaged:
 /// residual`, ξ = 1 and its stress returned to the residual surface.
 pub fn mark_failed(model: &mut Model, i: usize, failure: Failure, time: f64, factor: f64) {
-    let p = &mut model.particles;
-    p.state[i] = match failure {
+    model.particles.state[i] = match failure {
         Failure::Tensile => State::Tensile,
         Failure::Shear => State::Shear,
     };

@@ -17,21 +17,9 @@ pub fn near_fissures(p: &Particles, fissures: &[Fissure], reach: f64) -> Vec<Vec
         .into_par_iter()
         .map(|i| {
             let (x, y) = (p.x_ref[i], p.y_ref[i]);
-            fissures
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| distance_to_segment(f, x, y) <= reach)
-                .map(|(k, _)| k as u32)
-                .collect()
+            fissures.iter().enumerate().filter(|(_, f)| f.distance_to(x, y) <= reach).map(|(k, _)| k as u32).collect()
         })
         .collect()
-}
-
-fn distance_to_segment(f: &Fissure, x: f64, y: f64) -> f64 {
-    let (dx, dy) = (f.x1 - f.x0, f.y1 - f.y0);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 { (((x - f.x0) * dx + (y - f.y0) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    ((x - f.x0 - t * dx).powi(2) + (y - f.y0 - t * dy).powi(2)).sqrt()
 }
 
 /// One flag per stored pair of `nl`: true when the pair crosses a fissure.
