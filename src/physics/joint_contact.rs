@@ -97,6 +97,9 @@ pub struct JointContact {
     pub state: JointState,
     /// The buffer the next `update_shear` writes the new history into.
     spare_shear: Vec<f64>,
+    /// Set by `rest`, cleared by `update_shear`: the history is all zero and stays so
+    /// (a rebuild carries zeros over, scaling keeps them), so `rest` need not refill it.
+    at_rest: bool,
 }
 
 /// Per stored pair of the Verlet list: the shear force and the cutting fissure.
@@ -172,7 +175,7 @@ pub struct PairFrame {
 impl JointContact {
     /// Fissure faces of strength `joint`, broken rock of `residual`; no history yet.
     pub fn new(joint: Coulomb, residual: Coulomb) -> JointContact {
-        JointContact { joint, residual, state: JointState::default(), spare_shear: Vec::new() }
+        JointContact { joint, residual, state: JointState::default(), spare_shear: Vec::new(), at_rest: false }
     }
 
     /// The frame of the `k`-th stored pair (i, j) at separation r_ij = (dx, dy), |r| = r,
@@ -331,6 +334,7 @@ pub fn update_shear(
     });
     jc.spare_shear = std::mem::replace(&mut jc.state.shear, shear);
     jc.state.force = force;
+    jc.at_rest = false;
 }
 
 impl JointContact {
@@ -342,10 +346,14 @@ impl JointContact {
 }
 
 /// No pair is a contact pair (no fissure cuts a pair, no particle is broken): every
-/// history is zero, as `update_shear` would find, without visiting the pairs.
+/// history is zero, as `update_shear` would find, without visiting the pairs (and,
+/// when it was already at rest, without touching them: an intact brittle run's steps).
 pub fn rest(jc: &mut JointContact) {
-    jc.state.shear.fill(0.0);
-    jc.state.force.clear();
+    if !jc.at_rest {
+        jc.state.shear.fill(0.0);
+        jc.state.force.clear();
+        jc.at_rest = true;
+    }
 }
 
 /// `buf` split into one row per particle, as the Verlet list's `offsets` split its pairs.

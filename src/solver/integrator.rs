@@ -29,6 +29,8 @@ pub struct Solver {
     pub nl: NeighbourList,
     /// Pair flags parallel to `nl.indices`: cut by a fissure (empty without fissures).
     cuts: Vec<bool>,
+    /// Whether any of `cuts` is set (kept with them).
+    any_cut: bool,
     /// The hourglass control's reference coefficient of every stored pair (empty
     /// without it), rebuilt with the neighbour list.
     hourglass: Vec<f64>,
@@ -97,12 +99,14 @@ impl Solver {
             jc.state = Default::default();
             jc.state.follow(&nl, &model.particles, &near_fissures, &model.fissures);
         }
+        let any_cut = cuts.iter().any(|&c| c);
         let mut solver = Solver {
             model,
             nonlocal,
             effects,
             nl,
             cuts,
+            any_cut,
             hourglass,
             near_fissures,
             time: 0.0,
@@ -129,13 +133,20 @@ impl Solver {
 
     /// The loops' view of the current state.
     fn pass(&self) -> Pass<'_> {
-        let (cuts, hourglass) = (&self.cuts, &self.hourglass);
-        Pass { model: &self.model, effects: &self.effects, nl: &self.nl, cuts, hourglass, dt: self.dt }
+        let (cuts, hourglass, intact) = (&self.cuts, &self.hourglass, self.intact());
+        Pass { model: &self.model, effects: &self.effects, nl: &self.nl, cuts, hourglass, dt: self.dt, intact }
+    }
+
+    /// Every pair interacts as intact material (`PairMode::Full`): no fracture model,
+    /// or no fissure cuts a pair and no particle is broken (ξ = 1 everywhere).
+    fn intact(&self) -> bool {
+        self.model.fracture.is_none() || (!self.any_cut && self.model.particles.xi.iter().all(|&xi| xi == 1.0))
     }
 
     /// Wall stress and pass B's inputs, then pass B.
     pub fn evaluate_forces(&mut self) {
-        self.inputs = passes::prepare(&mut self.model, &self.effects, &self.nl, &self.cuts);
+        let intact = self.intact();
+        self.inputs = passes::prepare(&mut self.model, &self.effects, &self.nl, &self.cuts, intact);
         let mut acc = std::mem::take(&mut self.acc);
         self.pass().accelerations(&self.inputs, &self.sound_speed, &mut acc);
         self.acc = acc;
@@ -163,6 +174,7 @@ impl Solver {
         if rebuilt {
             if !self.model.fissures.is_empty() {
                 self.cuts = cuts::pair_cuts(&self.nl, &self.model.particles, &self.near_fissures, &self.model.fissures);
+                self.any_cut = self.cuts.iter().any(|&c| c);
             }
             if let Some(n) = &mut self.nonlocal {
                 n.rebuild(&self.model);
@@ -340,7 +352,7 @@ impl Solver {
         }
         // Intact rock that no fissure cuts has no contact pair: skip the pair walk
         // (most of a brittle run's steps before the first crack).
-        if m.particles.xi.iter().all(|&xi| xi == 1.0) && !self.cuts.iter().any(|&cut| cut) {
+        if self.intact() {
             joint_contact::rest(&mut jc);
             self.model.joints = Some(jc);
             return;

@@ -28,19 +28,21 @@ pub struct Pass<'a> {
     pub hourglass: &'a [f64],
     /// The current time step.
     pub dt: f64,
+    /// Every pair is `Full`: no fracture model, or no particle broken and no pair cut
+    /// (`Solver::intact`). Saves the pair-mode test per pair of an intact brittle body.
+    pub intact: bool,
 }
 
 impl Pass<'_> {
     /// How the k-th stored pair (i, j) interacts (physics::fracture).
     #[inline(always)]
     pub fn mode(&self, k: usize, i: usize, j: usize) -> PairMode {
-        let Some(fc) = &self.model.fracture else { return PairMode::Full };
+        let Some(fc) = self.model.fracture.as_ref().filter(|_| !self.intact) else { return PairMode::Full };
         let xi = &self.model.particles.xi;
         fc.pair_mode(!self.cuts.is_empty() && self.cuts[k], xi[i], xi[j])
     }
 
-    /// `f(j, x_i − x_j, |x_i − x_j|²)` for particle i's stored pairs within the kernel
-    /// support whose mode `keep` accepts, in list order.
+    /// `f(j, x_i − x_j, |x_i − x_j|²)` for i's pairs in the support that `keep` accepts, in list order.
     #[inline(always)]
     fn neighbours(&self, i: usize, keep: impl Fn(PairMode) -> bool, mut f: impl FnMut(usize, f64, f64, f64)) {
         let p = &self.model.particles;
@@ -165,10 +167,7 @@ impl Pass<'_> {
             }
             let [mut ax, mut ay] = self.pair_sum(&c, i, |_| true, 1.0);
             for b in &self.effects.body {
-                let e = match b {
-                    BodyForce::External => self.model.external[i],
-                    BodyForce::Gravity => g,
-                };
+                let e = if let BodyForce::External = b { self.model.external[i] } else { g };
                 ax += e[0];
                 ay += e[1];
             }
@@ -237,12 +236,12 @@ impl Pass<'_> {
 }
 
 /// Everything pass B reads per particle: the wall stress (in the model) and the inputs.
-pub fn prepare(model: &mut Model, effects: &Effects, nl: &NeighbourList, cuts: &[bool]) -> PairInputs {
+pub fn prepare(model: &mut Model, effects: &Effects, nl: &NeighbourList, cuts: &[bool], intact: bool) -> PairInputs {
     if effects.prepared.contains(&Prepared::WallStress) {
         let g = model.gravity_vector();
         walls::extrapolate(&mut model.particles, &mut model.slip_velocity, &model.kernel, g, nl);
     }
-    Pass { model, effects, nl, cuts, hourglass: &[], dt: 0.0 }.pair_inputs()
+    Pass { model, effects, nl, cuts, hourglass: &[], dt: 0.0, intact }.pair_inputs()
 }
 
 #[cfg(test)]

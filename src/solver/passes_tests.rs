@@ -7,7 +7,7 @@ use crate::physics::hourglass::HourglassControl;
 fn forces(model: &Model, nl: &NeighbourList, sound: &[f64]) -> (PairInputs, Vec<[f64; 2]>) {
     let fx = Effects::of(model);
     let hourglass = model.hourglass.map_or(Vec::new(), |h| h.reference_pairs(&model.particles, &model.kernel, nl));
-    let pass = Pass { model, effects: &fx, nl, cuts: &[], hourglass: &hourglass, dt: 0.0 };
+    let pass = Pass { model, effects: &fx, nl, cuts: &[], hourglass: &hourglass, dt: 0.0, intact: false };
     let inputs = pass.pair_inputs();
     let mut acc = vec![[0.0; 2]; model.particles.len()];
     pass.accelerations(&inputs, sound, &mut acc);
@@ -19,7 +19,7 @@ fn gather(model: &Model, nl: &NeighbourList, i: usize) -> RateSums {
     let fx = Effects::of(model);
     let p = &model.particles;
     let vol: Vec<f64> = (0..p.len()).map(|i| p.mass[i] / p.rho[i]).collect();
-    Pass { model, effects: &fx, nl, cuts: &[], hourglass: &[], dt: 0.0 }.gather_rates(&vol, i, false).0
+    Pass { model, effects: &fx, nl, cuts: &[], hourglass: &[], dt: 0.0, intact: false }.gather_rates(&vol, i, false).0
 }
 
 /// A small plate with the consistent kernel correction on, no viscosity, artificial
