@@ -199,6 +199,11 @@ impl Effects {
         self.rates.iter().any(|t| matches!(t, RateTerm::Xsph(_)))
     }
 
+    /// Whether pass B needs the kernel value W besides its gradient.
+    pub fn pairs_need_w(&self) -> bool {
+        self.pairs.iter().any(|t| matches!(t, PairTerm::ArtificialStress(_)))
+    }
+
     /// The active effects by name, pass by pass: `model` adds what is not a term of a
     /// pass but decides which pairs and particles there are (the ξ coupling, the
     /// fissures, the heterogeneity).

@@ -1,9 +1,7 @@
 //! The loops of a step, written as gathers: each particle sums over its own neighbour
-//! list in index order, so results do not depend on the thread count. What is summed
-//! is the model's lists of terms (`effects`); what each term does is in `terms`.
-//!
-//! Pass A (`rates`): the rate terms. Then `prepare` (wall stress, per-particle inputs)
-//! and pass B (`accelerations`): the pair terms and body forces.
+//! list in index order, so results do not depend on the thread count. They sum the
+//! model's term lists (`effects`; each term's code is in `terms`): pass A (`rates`),
+//! then `prepare` (wall stress, per-particle inputs), then pass B (`accelerations`).
 
 use super::Model;
 use super::effects::{BodyForce, Effects, Prepared};
@@ -157,9 +155,7 @@ impl Pass<'_> {
     /// Pass B: acceleration of every solid particle (pair terms, then body forces);
     /// walls get zero (their motion is prescribed).
     pub fn accelerations(&self, inputs: &PairInputs, sound_speed: &[f64], out: &mut [[f64; 2]]) {
-        let p = &self.model.particles;
-        let c = self.force_context(inputs, sound_speed);
-        let g = self.model.gravity_vector();
+        let (p, c, g) = (&self.model.particles, self.force_context(inputs, sound_speed), self.model.gravity_vector());
         for_each_particle(out, |i, acc| {
             if p.kind[i] != Kind::Solid {
                 *acc = [0.0; 2];
@@ -176,10 +172,11 @@ impl Pass<'_> {
     }
 
     fn force_context<'a>(&'a self, inputs: &'a PairInputs, sound_speed: &'a [f64]) -> ForceContext<'a> {
-        let (p, kernel, slip) = (&self.model.particles, self.model.kernel, &self.model.slip_velocity[..]);
-        let (joints, fissures) = (self.model.joints.as_ref(), &self.model.fissures[..]);
-        let hourglass = self.hourglass;
-        ForceContext { p, kernel, inputs, sound_speed, slip, cuts: self.cuts, hourglass, dt: self.dt, joints, fissures }
+        let (m, need_w, cuts, hourglass, dt) =
+            (self.model, self.effects.pairs_need_w(), self.cuts, self.hourglass, self.dt);
+        let (p, kernel, slip, joints, fissures) =
+            (&m.particles, m.kernel, &m.slip_velocity[..], m.joints.as_ref(), &m.fissures[..]);
+        ForceContext { p, kernel, need_w, inputs, sound_speed, slip, cuts, hourglass, dt, joints, fissures }
     }
 
     /// Total force (per unit thickness) that the wall particles selected by `select`
@@ -225,7 +222,8 @@ impl Pass<'_> {
         if mode == PairMode::Nothing {
             return [0.0; 2];
         }
-        let (w, f) = c.kernel.w_and_grad_factor(r2.sqrt());
+        let (w, f) =
+            if c.need_w { c.kernel.w_and_grad_factor(r2.sqrt()) } else { (0.0, c.kernel.grad_factor(r2.sqrt())) };
         let q = ForcePair { i, j, k, mode, dx, dy, r2, w, f, gx: f * dx, gy: f * dy };
         let mut t = [0.0; 3];
         self.effects.pair_set.tensor(c, &q, &mut t);

@@ -101,6 +101,8 @@ pub struct PairInputs {
 pub struct ForceContext<'a> {
     pub p: &'a Particles,
     pub kernel: Kernel,
+    /// Whether a term reads W (`ForcePair::w` is 0 otherwise).
+    pub need_w: bool,
     pub inputs: &'a PairInputs,
     pub sound_speed: &'a [f64],
     /// The roller walls' slip velocities (`walls::relative_velocity`).
@@ -132,8 +134,8 @@ pub struct ForcePair {
     pub j: usize,
     pub k: usize,
     pub mode: PairMode,
-    /// x_i − x_j, its squared length, W(r), the gradient factor f (∇_i W_ij = f·x_ij)
-    /// and ∇_i W_ij.
+    /// x_i − x_j, its squared length, W(r) (0 unless `ForceContext::need_w`), the
+    /// gradient factor f (∇_i W_ij = f·x_ij) and ∇_i W_ij.
     pub dx: f64,
     pub dy: f64,
     pub r2: f64,
