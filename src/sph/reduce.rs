@@ -39,11 +39,10 @@ pub fn for_each_particle<T: Send>(out: &mut [T], f: impl Fn(usize, &mut T) + Syn
     }
 }
 
-/// `f(i)` for every one of `n` particles, collected in index order.
-pub fn map_particles<T: Send + Default + Clone>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    let mut out = vec![T::default(); n];
-    for_each_particle(&mut out, |i, o| *o = f(i));
-    out
+/// `f(i)` for every one of `n` particles, collected in index order (straight into the
+/// vector: no default values written first).
+pub fn map_particles<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    if rayon::current_num_threads() == 1 { (0..n).map(f).collect() } else { (0..n).into_par_iter().map(f).collect() }
 }
 
 #[cfg(test)]
