@@ -1,6 +1,7 @@
 //! Analysis of a sweep's results: per-case summaries of `runs.parquet` (polars), and
 //! the text, CSV and JSON forms that `expand` and `summarize` print.
 
+pub mod accuracy;
 pub mod charts;
 pub mod export;
 pub mod plots;

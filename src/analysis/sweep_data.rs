@@ -82,7 +82,7 @@ pub struct SweepRuns {
     pub inputs: Vec<(String, Vec<Option<f64>>)>,
 }
 
-fn f64_column(df: &DataFrame, name: &str) -> Result<Option<Vec<Option<f64>>>> {
+pub(crate) fn f64_column(df: &DataFrame, name: &str) -> Result<Option<Vec<Option<f64>>>> {
     let Ok(c) = df.column(name) else { return Ok(None) };
     if !(c.dtype().is_primitive_numeric()) {
         return Ok(None);

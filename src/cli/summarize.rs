@@ -8,7 +8,7 @@ use crate::output::merge::{RUNS_DIR, RUNS_FILE, merge_dir};
 use crate::output::parquet_io::{read_parquet, read_parquet_metadata};
 use crate::output::provenance::{KEY_STUDY_YAML, get, overrides_of};
 use crate::output::table::{Column, Table};
-use anyhow::bail;
+use anyhow::{Context, bail};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,10 +40,24 @@ pub struct SummarizeArgs {
     /// counts when runs crack. Written into --plot-dir.
     #[arg(long)]
     pub plot: bool,
-    /// Where --plot writes its pictures (default: DIR/pictures, or `pictures` beside a
-    /// runs file).
-    #[arg(long, value_name = "DIR", requires = "plot")]
+    /// Where --plot and --accuracy write their pictures (default: DIR/pictures, or
+    /// `pictures` beside a runs file).
+    #[arg(long, value_name = "DIR")]
     pub plot_dir: Option<PathBuf>,
+    /// What accuracy costs: for a sweep over one numerical setting (the design's grid
+    /// key, or the first --by column: scene.spacing, numerics.cfl, a tolerance), the
+    /// answer, its relative error and the mean wall time per level, the observed order
+    /// of convergence, and accuracy.png (error against wall time, log–log).
+    #[arg(long)]
+    pub accuracy: bool,
+    /// With --accuracy: the exact answer to measure errors against (an analytic or
+    /// published value); default: the finest level's answer.
+    #[arg(long, requires = "accuracy", allow_negative_numbers = true)]
+    pub reference: Option<f64>,
+    /// With --accuracy: the answer compared (sf, period, peak_stress; default: the
+    /// first of these with values).
+    #[arg(long, requires = "accuracy", value_name = "COLUMN")]
+    pub quantity: Option<String>,
 }
 
 /// The runs table of `path`, merging a folder that has parts but no runs.parquet,
@@ -83,12 +97,17 @@ fn runs_file(path: &Path) -> anyhow::Result<PathBuf> {
     Ok(file)
 }
 
-/// The design of the study stored in the file's metadata.
-fn stored_design(meta: &[(String, String)]) -> Option<crate::study::Design> {
+/// The study stored in the file's metadata.
+fn stored_study(meta: &[(String, String)]) -> Option<crate::study::Study> {
     get(meta, KEY_STUDY_YAML).and_then(|yaml| {
         let sets = overrides_of(meta).unwrap_or_default();
-        crate::study::load_study_str(yaml, "stored study", &sets).ok()?.study.design
+        Some(crate::study::load_study_str(yaml, "stored study", &sets).ok()?.study)
     })
+}
+
+/// The design of the study stored in the file's metadata.
+fn stored_design(meta: &[(String, String)]) -> Option<crate::study::Design> {
+    stored_study(meta)?.design
 }
 
 /// The design's grid and zip keys (constant within a case, so they only label it) and
@@ -145,6 +164,67 @@ fn narrow(full: &Table, by: &[String]) -> (Table, Vec<String>) {
     }
 }
 
+/// Where the pictures go: --plot-dir, else DIR/pictures, else `pictures` beside a
+/// runs file.
+fn picture_dir(args: &SummarizeArgs, file: &Path) -> PathBuf {
+    match (&args.plot_dir, args.path.is_dir()) {
+        (Some(d), _) => d.clone(),
+        (None, true) => args.path.join("pictures"),
+        (None, false) => file.parent().unwrap_or(Path::new(".")).join("pictures"),
+    }
+}
+
+/// `--accuracy`: the levels of the swept setting as a table, and accuracy.png.
+fn accuracy(
+    args: &SummarizeArgs,
+    runs: &polars::prelude::DataFrame,
+    meta: &[(String, String)],
+    case_keys: &[String],
+    file: &Path,
+) -> anyhow::Result<ExitCode> {
+    use crate::analysis::accuracy::{of_frame, picture};
+    use crate::output::table::ColumnData;
+    let key = match (args.by.first(), case_keys) {
+        (Some(k), _) => k.clone(),
+        (None, [k]) => k.clone(),
+        (None, []) => bail!("--accuracy: the study's design has no grid key; name the setting with --by COLUMN"),
+        (None, keys) => bail!("--accuracy: the design varies {}; name the setting with --by COLUMN", keys.join(", ")),
+    };
+    let a = of_frame(runs, &key, args.quantity.as_deref(), args.reference)?;
+    let levels = &a.levels;
+    let f =
+        |g: fn(&crate::analysis::accuracy::Level) -> Option<f64>| ColumnData::OptF64(levels.iter().map(g).collect());
+    let table = Table::from_columns([
+        (key.as_str(), ColumnData::F64(levels.iter().map(|l| l.setting).collect())),
+        ("runs", ColumnData::U64(levels.iter().map(|l| l.runs as u64).collect())),
+        ("ok", ColumnData::U64(levels.iter().map(|l| l.answered as u64).collect())),
+        (a.quantity.as_str(), f(|l| l.answer)),
+        ("error_pct", f(|l| l.error.map(|e| 100.0 * e))),
+        ("wall_seconds", ColumnData::F64(levels.iter().map(|l| l.wall_seconds).collect())),
+        ("order", f(|l| l.order)),
+    ])?;
+    let mut meta = meta.to_vec();
+    meta.retain(|(k, _)| !k.starts_with("iksph.summary."));
+    meta.push(("iksph.summary.accuracy_key".into(), key.clone()));
+    meta.push(("iksph.summary.reference".into(), format!("{} ({})", a.reference, a.reference_from)));
+    meta.push(("iksph.summary.of".into(), file.display().to_string()));
+    emit(&table, args.format, args.output.as_deref(), &meta)?;
+    eprintln!(
+        "reference {} = {} ({}); error = |{} - reference| / |reference|",
+        a.quantity, a.reference, a.reference_from, a.quantity
+    );
+    let dir = picture_dir(args, file);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let path = dir.join("accuracy.png");
+    let name = stored_study(&meta).map_or_else(|| "sweep".to_string(), |s| s.name);
+    let title = format!("What accuracy costs: {name}, {} by {key}", a.quantity);
+    match picture(&path, &title, &[(name, a)]) {
+        Ok(()) => eprintln!("wrote {}", path.display()),
+        Err(e) => eprintln!("note: no accuracy picture: {e}"),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
     if !args.threshold.is_finite() {
         bail!("--threshold {} must be a finite number", args.threshold);
@@ -154,16 +234,18 @@ pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
     let mut meta = read_parquet_metadata(&file).unwrap_or_default();
     let columns: Vec<String> = runs.get_column_names().iter().map(|s| s.to_string()).collect();
     let (case_keys, sampled) = design_keys(&meta, &columns);
+    if args.plot_dir.is_some() && !(args.plot || args.accuracy) {
+        bail!("--plot-dir needs --plot or --accuracy");
+    }
+    if args.accuracy {
+        return accuracy(&args, &runs, &meta, &case_keys, &file);
+    }
     let by = match args.by.is_empty() {
         true => std::iter::once("case_id".to_string()).chain(case_keys.iter().cloned()).collect(),
         false => args.by.clone(),
     };
     if args.plot {
-        let dir = match (&args.plot_dir, args.path.is_dir()) {
-            (Some(d), _) => d.clone(),
-            (None, true) => args.path.join("pictures"),
-            (None, false) => file.parent().unwrap_or(Path::new(".")).join("pictures"),
-        };
+        let dir = picture_dir(&args, &file);
         let data = SweepRuns::from_frame(&runs, &case_keys, &sampled)?;
         let source = args.path.display().to_string();
         let (written, notes) = crate::analysis::sweep_pictures::write_all(&dir, &data, args.threshold, &source)?;

@@ -12,6 +12,7 @@
 //! | `error` | string: why the status is not `ok` | status `ok` |
 //! | `sf`, `sf_low`, `sf_high` | f64 | no stability analysis, or no value |
 //! | `cracks_tensile`, `cracks_shear`, `cracks_total`, `fissure_particles`, `n_particles`, `steps` | i64 | the run errored |
+//! | `period` (s), `peak_stress` (Pa) | f64: the oscillating plate's period, the specimen's peak stress | another scene, or no value |
 //! | `fissure_count` | i64: the run's pre-existing fissures | the run errored |
 //! | `fissure_length_mean` (m), `fissure_dip_mean` (°) | f64: their mean length and dip | no fissures, or the run errored |
 //! | `wall_seconds` | f64 | never (nullable for uniformity) |
@@ -179,6 +180,11 @@ pub fn record(
     for k in ["cracks_tensile", "cracks_shear", "cracks_total", "fissure_particles", "n_particles", "steps"] {
         row.add(k, i(k))?;
     }
+    // The answers of the validation scenes that are not a safety factor (the accuracy
+    // sweeps compare them, `summarize --accuracy`).
+    let figure = |k: &str| summary.get("figures").and_then(|f| f.get(k)).and_then(Value::as_f64);
+    row.add("period", ColumnData::OptF64(vec![figure("period")]))?;
+    row.add("peak_stress", ColumnData::OptF64(vec![figure("peak_stress")]))?;
     row.add("fissure_count", ColumnData::OptI64(vec![fissures.map(|f| f.0)]))?;
     row.add("fissure_length_mean", ColumnData::OptF64(vec![fissures.and_then(|f| f.1)]))?;
     row.add("fissure_dip_mean", ColumnData::OptF64(vec![fissures.and_then(|f| f.2)]))?;

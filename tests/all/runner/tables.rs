@@ -53,6 +53,8 @@ fn polars_reads_runs_parquet_with_its_schema_and_metadata() {
         ("fissure_particles", DataType::Int64),
         ("n_particles", DataType::Int64),
         ("steps", DataType::Int64),
+        ("period", DataType::Float64),
+        ("peak_stress", DataType::Float64),
         ("fissure_count", DataType::Int64),
         ("fissure_length_mean", DataType::Float64),
         ("fissure_dip_mean", DataType::Float64),
