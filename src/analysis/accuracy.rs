@@ -189,9 +189,10 @@ pub fn picture(path: &Path, title: &str, sweeps: &[(String, Accuracy)]) -> Resul
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
             chart.draw_series(line.iter().map(|&p| Circle::new(p, 5, color.filled()))).map_err(err)?;
             let style = TextStyle::from((FONT, 13).into_font()).color(&color);
-            chart
-                .draw_series(pts.iter().map(|p| Text::new(format!("{}", p.2), (p.0 * 1.06, p.1 * 1.06), style.clone())))
-                .map_err(err)?;
+            let short = a.key.rsplit('.').next().unwrap_or(&a.key);
+            let text =
+                |p: &(f64, f64, f64)| Text::new(format!("{short} {}", p.2), (p.0 * 1.06, p.1 * 1.06), style.clone());
+            chart.draw_series(pts.iter().map(text)).map_err(err)?;
         }
         chart
             .configure_series_labels()

@@ -104,7 +104,7 @@ pub const RECOMMENDED_PER_HEIGHT: f64 = 20.0;
 
 /// A note for every distinct slope resolution of the runs coarser than
 /// [`RECOMMENDED_PER_HEIGHT`] particles per height, with what that costs in accuracy
-/// (README, "Cost of a safety factor": the SF still moves with the spacing there).
+/// (README, "What accuracy costs": the SF still moves with the spacing there).
 pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
     let mut seen: Vec<(f64, f64)> = Vec::new();
     let mut notes = Vec::new();
@@ -118,10 +118,9 @@ pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
         seen.push((height, slope.spacing));
         notes.push(format!(
             "note: scene.spacing = {} m gives {per_height:.0} particles per slope height (H = {height} m); \
-             the safety factor still moves with the spacing there: the vertical cut's is +15% / +9% / +4% \
-             off its reference at 10 / 20 / 40 per height, a brittle slope's moved 27% from 16 to 32 per \
-             height (README, \"Cost of a safety factor\"); scene.spacing ≤ {:.3} m gives \
-             {RECOMMENDED_PER_HEIGHT:.0} per height",
+             the safety factor still moves with the spacing there: the vertical cut's is +22% / +15% / \
+             +9% / +0.6% off its reference at 5 / 10 / 20 / 40 per height (README, \"What accuracy \
+             costs\"); scene.spacing ≤ {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
             slope.spacing,
             height / RECOMMENDED_PER_HEIGHT
         ));

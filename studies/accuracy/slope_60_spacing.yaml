@@ -1,4 +1,4 @@
-# What accuracy costs (README): the 60 degree slope (phi = 0, gravity increase) at 5, 10, 20 and 40 particles per height, one run each.
+# What accuracy costs (README): the 60 degree slope (phi = 0, gravity increase) at 10, 14, 20, 28 and 40 particles per height (ratio sqrt 2), one run each.
 #   cargo run --release -- run studies/accuracy/slope_60_spacing.yaml --out outputs/accuracy/slope_60_spacing
 #   cargo run --release -- summarize outputs/accuracy/slope_60_spacing --accuracy --reference 2.6758
 # Reference: Taylor's stability number N = 5.25 for a 60 degree slope, F = 5.25 c / (gamma H) = 2.6758.
@@ -35,4 +35,4 @@ numerics:
 run:
   max_steps: 20000
 design:
-  grid: {scene.spacing: [2.0, 1.0, 0.5, 0.25]}
+  grid: {scene.spacing: [1.0, 0.70711, 0.5, 0.35355, 0.25]}

@@ -160,3 +160,41 @@ fn summarize_matches_a_hand_computation() {
     let o = iksph(&["summarize", s(&path), "--by", "nope"]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("no column `nope`"));
 }
+
+/// `summarize --accuracy` on a first-order answer A(h) = 2 + 0.4 h: the errors against
+/// the exact 2 halve with h (order 1), the table says so, and accuracy.png is drawn.
+/// On the reference sweep (every run `no_failure`, no `ok` answer) it refuses, naming
+/// why, with the design's grid key as the setting.
+#[test]
+fn summarize_accuracy_gives_errors_orders_and_a_picture() {
+    use ColumnData::*;
+    let dir = scratch("runner/accuracy");
+    let path = dir.join("runs.parquet");
+    let h = [1.0, 0.5, 0.25, 0.125];
+    let t = Table::from_columns([
+        ("run_index", U64((0..4).collect())),
+        ("case_id", U64((0..4).collect())),
+        ("status", Str(vec!["ok".to_string(); 4])),
+        ("sf", OptF64(h.iter().map(|h| Some(2.0 + 0.4 * h)).collect())),
+        ("wall_seconds", OptF64(vec![Some(1.0), Some(4.0), Some(16.0), Some(64.0)])),
+        ("scene.spacing", F64(h.to_vec())),
+    ])
+    .unwrap();
+    write_parquet(&path, &t, &[]).unwrap();
+    let args = ["summarize", s(&path), "--accuracy", "--by", "scene.spacing", "--reference", "2.0"];
+    let o = ok(&[&args[..], &["--format", "json"]].concat());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for (k, h) in h.iter().enumerate() {
+        let err = v[k]["error_pct"].as_f64().unwrap();
+        assert!((err - 100.0 * 0.4 * h / 2.0).abs() < 1e-9, "{}", v[k]);
+        if k > 0 {
+            assert!((v[k]["order"].as_f64().unwrap() - 1.0).abs() < 1e-9, "{}", v[k]);
+        }
+    }
+    assert!(dir.join("pictures/accuracy.png").metadata().unwrap().len() > 1000);
+    let o = iksph(&["summarize", s(reference()), "--accuracy"]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("the finest level has no `ok` run"), "{}", text(&o));
+    let o = iksph(&["summarize", s(&path), "--accuracy"]);
+    assert!(text(&o).contains("name the setting with --by COLUMN"), "{}", text(&o));
+}
