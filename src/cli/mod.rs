@@ -122,10 +122,19 @@ pub fn write_pictures(
     }
 }
 
-/// Writes a single run's final state for ParaView into `out/vtk/` (run::vtk); a file
-/// that cannot be written is a warning, never a lost run.
-pub fn write_vtk(out: &std::path::Path, result: &crate::run::RunResult) -> Vec<String> {
-    match crate::run::vtk::write(&out.join("vtk"), &result.solver) {
+/// Writes a single run's final state for ParaView into `out/vtk/` (run::vtk), and the
+/// levels' `series` (written during the run) its `.pvd`; a file that cannot be written
+/// is a warning, never a lost run.
+pub fn write_vtk(
+    out: &std::path::Path,
+    result: &crate::run::RunResult,
+    series: Option<crate::run::vtk::Series>,
+) -> Vec<String> {
+    let written = crate::run::vtk::write(&out.join("vtk"), &result.solver).and_then(|mut names| {
+        names.extend(series.map(|s| s.finish(&result.solver)).transpose()?.unwrap_or_default());
+        Ok(names)
+    });
+    match written {
         Ok(names) => names.into_iter().map(|n| format!("vtk/{n}")).collect(),
         Err(e) => {
             eprintln!("warning: VTK files not written: {e:#}");

@@ -22,7 +22,8 @@ pub struct ReproduceArgs {
     /// Worker threads for the run (default: all cores); the result does not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Also write its final state for ParaView into DIR/reproduce/RUN_INDEX/vtk/.
+    /// Also write its final state for ParaView into DIR/reproduce/RUN_INDEX/vtk/ (and,
+    /// for a stability search, every level's end state: levels/, levels.pvd).
     #[arg(long)]
     pub vtk: bool,
 }
@@ -90,13 +91,18 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         spec.replicate,
         seed_hex(spec.seed)
     );
+    let out = dir.join("reproduce").join(i.to_string());
+    // With --vtk a stability search also writes every level's end state as it goes.
+    let series = args.vtk.then(|| crate::run::vtk::Series::new(&out.join("vtk")));
+    let observe =
+        |s: &crate::solver::Solver, l: &crate::stability::Level| series.as_ref().map_or((), |v| v.level(s, l));
+    let on_level = series.as_ref().map(|_| &observe as crate::stability::LevelObserver);
     let exec = |s: &crate::study::RunSpec, watch: crate::stability::Watch| {
-        crate::run::execute_watched(&s.study, s.seed, watch)
+        crate::run::execute_observed(&s.study, s.seed, watch, on_level)
     };
     let (outcome, wall) = execute_caught(spec, &pool, &exec, &|_| {});
     let rec = row::record(&RowSchema::of(&specs), spec, outcome.as_ref(), wall)?;
 
-    let out = dir.join("reproduce").join(i.to_string());
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let meta = row::metadata(&stored.loaded);
     let row_path = out.join("run.parquet");
@@ -113,7 +119,7 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         wrote.extend(["particles.parquet".to_string(), "summary.json".into()]);
         wrote.extend(super::write_pictures(&out, &spec.study, result));
         if args.vtk {
-            wrote.extend(super::write_vtk(&out, result));
+            wrote.extend(super::write_vtk(&out, result, series));
         }
     }
     println!("run {i}: {}; wrote {}/{{{}}}", rec.status, out.display(), wrote.join(", "));

@@ -39,8 +39,9 @@ pub struct RunArgs {
     #[arg(long)]
     pub quiet: bool,
     /// Single runs: also write the final state for ParaView into OUT/vtk/ (particles.vtp
-    /// with the columns of particles.parquet, fissures.vtp, run.pvd). For a run of a
-    /// sweep: `iksph reproduce DIR RUN --vtk`.
+    /// with the columns of particles.parquet, fissures.vtp, run.pvd) and, for a
+    /// stability search, every level's end state as a series (levels/, levels.pvd).
+    /// For a run of a sweep: `iksph reproduce DIR RUN --vtk`.
     #[arg(long)]
     pub vtk: bool,
 }
@@ -74,7 +75,12 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     }
     let pool = super::thread_pool(args.threads)?;
     let watch = RunWatch::start(ProgressMode::auto(args.quiet));
-    let result = pool.install(|| crate::run::execute_watched(&spec.study, spec.seed, &|p| watch.update(p)));
+    // With --vtk a stability search also writes every level's end state as it goes.
+    let series = args.vtk.then(|| crate::run::vtk::Series::new(&out.join("vtk")));
+    let observe =
+        |s: &crate::solver::Solver, l: &crate::stability::Level| series.as_ref().map_or((), |v| v.level(s, l));
+    let on_level = series.as_ref().map(|_| &observe as crate::stability::LevelObserver);
+    let result = pool.install(|| crate::run::execute_observed(&spec.study, spec.seed, &|p| watch.update(p), on_level));
     watch.finish();
     let result = result?;
     let meta = provenance::study_provenance(&loaded.source, &study::design_hash(loaded), &loaded.overrides);
@@ -84,7 +90,7 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     atomic::write_json_atomic(&out.join("summary.json"), &summary)?;
     let mut pictures = super::write_pictures(&out, &spec.study, &result);
     if args.vtk {
-        pictures.extend(super::write_vtk(&out, &result));
+        pictures.extend(super::write_vtk(&out, &result, series));
     }
     if !args.quiet {
         println!("{}", serde_json::to_string_pretty(&summary)?);

@@ -11,7 +11,7 @@ pub mod vtk;
 use crate::scene::{self, Body};
 use crate::solver::relax::{self, RunOutcome};
 use crate::solver::{History, RunStatus, Solver};
-use crate::stability::{self, FactorKind, StabilityResult, Watch};
+use crate::stability::{self, FactorKind, LevelObserver, StabilityResult, Watch};
 use crate::study::schema::{AnalysisMethod, Scene, Study, Until};
 use serde_json::{Map, Value, json};
 use std::time::Instant;
@@ -111,6 +111,17 @@ pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
 
 /// [`execute`], telling `watch` how a stability search is going while it runs.
 pub fn execute_watched(study: &Study, seed: u64, watch: Watch) -> anyhow::Result<RunResult> {
+    execute_observed(study, seed, watch, None)
+}
+
+/// [`execute_watched`], showing `on_level` the state at the end of every level of a
+/// stability search (`vtk::Series`).
+pub fn execute_observed(
+    study: &Study,
+    seed: u64,
+    watch: Watch,
+    on_level: Option<LevelObserver>,
+) -> anyhow::Result<RunResult> {
     let started = Instant::now();
     let scene = scene::build(study, seed)?;
     let body = scene.body;
@@ -128,7 +139,7 @@ pub fn execute_watched(study: &Study, seed: u64, watch: Watch) -> anyhow::Result
                 Scene::Slope(s) => s.height.unwrap_or(body.height()),
                 _ => body.height(),
             };
-            let r = stability::search(&mut solver, kind, a, study.run.max_steps, height, watch);
+            let r = stability::search_observed(&mut solver, kind, a, study.run.max_steps, height, watch, on_level);
             let outcome = match r.status {
                 RunStatus::Diverged => RunOutcome::Diverged(crate::solver::checks::Divergence {
                     step: solver.step,

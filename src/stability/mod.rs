@@ -9,5 +9,5 @@ pub mod search;
 pub mod settings;
 pub mod start;
 
-pub use progress::{SearchProgress, Watch};
-pub use search::{FactorKind, Level, StabilityResult, search};
+pub use progress::{LevelObserver, SearchProgress, Watch};
+pub use search::{FactorKind, Level, StabilityResult, search, search_observed};

@@ -1,6 +1,8 @@
 //! What a stability search reports while it runs, for a progress display (the search
 //! itself prints nothing: lower layers know no terminal).
 
+use super::search::Level;
+use crate::solver::Solver;
 use std::cell::Cell;
 
 /// The state of a running search: sent every few hundred steps of a level and when a
@@ -53,17 +55,29 @@ impl SearchProgress {
 /// Where a search sends its progress.
 pub type Watch<'a> = &'a (dyn Fn(&SearchProgress) + Sync);
 
+/// What hears the state at the end of every level (the geostatic relaxation first),
+/// e.g. a ParaView series (`run::vtk::Series`); the search's own result is unchanged.
+pub type LevelObserver<'a> = &'a (dyn Fn(&Solver, &Level) + Sync);
+
 /// The search's side of the reporting: level count and bracket so far.
 pub(super) struct Tracker<'a> {
     watch: Watch<'a>,
+    on_level: Option<LevelObserver<'a>>,
     level: Cell<usize>,
     stable: Cell<Option<f64>>,
     failed: Cell<Option<f64>>,
 }
 
 impl<'a> Tracker<'a> {
-    pub fn new(watch: Watch<'a>) -> Tracker<'a> {
-        Tracker { watch, level: Cell::new(0), stable: Cell::new(None), failed: Cell::new(None) }
+    pub fn observed(watch: Watch<'a>, on_level: Option<LevelObserver<'a>>) -> Tracker<'a> {
+        Tracker { watch, on_level, level: Cell::new(0), stable: Cell::new(None), failed: Cell::new(None) }
+    }
+
+    /// A level ended in this state.
+    pub fn level_end(&self, solver: &Solver, level: &Level) {
+        if let Some(f) = self.on_level {
+            f(solver, level);
+        }
     }
 
     /// A judged level begins (the geostatic relaxation is level 0).
@@ -106,7 +120,7 @@ mod tests {
     fn tracker_reports_level_and_bracket() {
         let seen = Mutex::new(Vec::new());
         let watch = |p: &SearchProgress| seen.lock().unwrap().push(*p);
-        let t = Tracker::new(&watch);
+        let t = Tracker::observed(&watch, None);
         t.report(1.0, (500, 500), (0.0, 0.0), true);
         t.next_level();
         t.judged(1.0, true);

@@ -16,7 +16,7 @@
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, StopReason, Verdict};
-use super::progress::{Tracker, Watch};
+use super::progress::{LevelObserver, Tracker, Watch};
 use super::settings::{Analysis, LevelStart};
 use super::start;
 use crate::solver::constitutive::Constitutive;
@@ -222,6 +222,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         cracks_shear: shear,
         wall_seconds: started.elapsed().as_secs_f64(),
     };
+    t.level_end(solver, &lvl);
     (lvl, verdict, outcome.divergence.map(|d| d.message))
 }
 
@@ -238,8 +239,21 @@ pub fn search(
     height: f64,
     watch: Watch,
 ) -> StabilityResult {
+    search_observed(solver, kind, analysis, max_steps, height, watch, None)
+}
+
+/// `search`, with `on_level` shown the state at the end of every level.
+pub fn search_observed(
+    solver: &mut Solver,
+    kind: FactorKind,
+    analysis: &Analysis,
+    max_steps: u64,
+    height: f64,
+    watch: Watch,
+    on_level: Option<LevelObserver>,
+) -> StabilityResult {
     let started = Instant::now();
-    let tracker = Tracker::new(watch);
+    let tracker = Tracker::observed(watch, on_level);
     let mut criterion = Criterion {
         kind,
         elastic: None,

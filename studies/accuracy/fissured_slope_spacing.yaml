@@ -1,4 +1,4 @@
-# What accuracy costs (README): the fissured brittle slope (strength reduction, residual friction) at spacings 1, 0.5 and 0.25 m, one run each.
+# What accuracy costs (README): the fissured brittle slope (strength reduction, residual friction) at spacings 0.5, 0.354 and 0.25 m (ratio sqrt 2; fracture.nonlocal_length = 1 m needs dx ≤ 0.5 m), one run each.
 #   cargo run --release -- run studies/accuracy/fissured_slope_spacing.yaml --out outputs/accuracy/fissured_slope_spacing
 #   cargo run --release -- summarize outputs/accuracy/fissured_slope_spacing --accuracy 
 # Reference: its finest run (no analytic answer); about 3 minutes on two cores.
@@ -41,4 +41,4 @@ numerics:
 run:
   max_steps: 15000
 design:
-  grid: {scene.spacing: [1.0, 0.5, 0.25]}
+  grid: {scene.spacing: [0.5, 0.35355, 0.25]}

@@ -96,3 +96,53 @@ fn particles_and_fissures_read_back_in_an_independent_reader() {
         "{pvd}"
     );
 }
+
+/// A stability search with a ParaView series: one file per level (the geostatic state
+/// first), in the order the search ran them, each carrying its factor and verdict as
+/// the run's level history records them, and levels.pvd listing them with the
+/// fissures as a second part. The run itself is the one without the series.
+#[test]
+fn a_search_writes_every_level_as_a_series() {
+    let study = r#"
+name: vtk-series
+seed: 5
+scene: {kind: slope, height: 4.0, angle: 90.0, crest: 4.0, toe: 0.0, base: 0.0, spacing: 0.5}
+material: {model: mohr_coulomb, density: 2000.0, youngs_modulus: 1.0e8, poisson_ratio: 0.3,
+           cohesion: 4.0e4, friction_angle: 0.0, dilation_angle: 0.0}
+gravity: 9.81
+fissures: {count: 1, length: 1.0, dip: 30.0}
+analysis: {method: gravity_increase, start: 1.0, step: 0.5, tolerance: 0.25, max_factor: 4.0}
+numerics: {artificial_stress: 0.0, damping: adaptive, equilibrium_tolerance: 1.0e-3}
+run: {max_steps: 4000}
+"#;
+    let loaded = load_study_str(study, "series.yaml", &[]).unwrap_or_else(|e| panic!("{e}"));
+    let spec = &expand(&loaded).unwrap()[0];
+    let dir = scratch("vtk-series");
+    let series = iksph::run::vtk::Series::new(&dir);
+    let observe = |s: &Solver, l: &iksph::stability::Level| series.level(s, l);
+    let r = iksph::run::execute_observed(&spec.study, spec.seed, &|_| {}, Some(&observe)).unwrap();
+    let plain = iksph::run::execute(&spec.study, spec.seed).unwrap();
+    let files = series.finish(&r.solver).unwrap();
+    let levels = &r.stability.as_ref().expect("a search").levels;
+    assert!(levels.len() >= 2, "{levels:?}");
+    assert_eq!(files.len(), levels.len() + 2, "{files:?}"); // + geostatic, + levels.pvd
+    assert_eq!(r.summary(&spec.study)["sf"], plain.summary(&spec.study)["sf"]);
+    assert_eq!(r.solver.model.particles.x, plain.solver.model.particles.x);
+    let n = r.solver.model.particles.len();
+    for (k, file) in files[..files.len() - 1].iter().enumerate() {
+        let piece = piece(&dir.join(file));
+        let (factor, stable) = (array(&piece, "factor"), array(&piece, "stable"));
+        assert_eq!(factor.len(), n);
+        if k == 0 {
+            assert_eq!(factor[0], 1.0, "the geostatic state under the starting factor");
+        } else {
+            let l = &levels[k - 1];
+            assert!(factor.iter().all(|&f| f == l.factor), "{file}: {} against {}", factor[0], l.factor);
+            assert!(stable.iter().all(|&s| s == if l.stable { 1.0 } else { 0.0 }), "{file}");
+        }
+    }
+    let pvd = std::fs::read_to_string(dir.join("levels.pvd")).unwrap();
+    assert_eq!(pvd.matches("part=\"0\"").count(), levels.len() + 1, "{pvd}");
+    assert_eq!(pvd.matches("file=\"fissures.vtp\"").count(), levels.len() + 1, "{pvd}");
+    assert!(dir.join("fissures.vtp").exists());
+}
