@@ -192,6 +192,7 @@ fn accuracy(
     };
     let a = of_frame(runs, &key, args.quantity.as_deref(), args.reference)?;
     let levels = &a.levels;
+    let signed = |answer: Option<f64>| answer.map(|v| 100.0 * (v - a.reference) / a.reference.abs());
     let f =
         |g: fn(&crate::analysis::accuracy::Level) -> Option<f64>| ColumnData::OptF64(levels.iter().map(g).collect());
     let table = Table::from_columns([
@@ -199,7 +200,8 @@ fn accuracy(
         ("runs", ColumnData::U64(levels.iter().map(|l| l.runs as u64).collect())),
         ("ok", ColumnData::U64(levels.iter().map(|l| l.answered as u64).collect())),
         (a.quantity.as_str(), f(|l| l.answer)),
-        ("error_pct", f(|l| l.error.map(|e| 100.0 * e))),
+        // Signed here (above or below the reference); the picture and the order use |error|.
+        ("error_pct", ColumnData::OptF64(levels.iter().map(|l| l.error.and(signed(l.answer))).collect())),
         ("wall_seconds", ColumnData::F64(levels.iter().map(|l| l.wall_seconds).collect())),
         ("order", f(|l| l.order)),
     ])?;
@@ -210,7 +212,7 @@ fn accuracy(
     meta.push(("iksph.summary.of".into(), file.display().to_string()));
     emit(&table, args.format, args.output.as_deref(), &meta)?;
     eprintln!(
-        "reference {} = {} ({}); error = |{} - reference| / |reference|",
+        "reference {} = {} ({}); error_pct = 100 ({} - reference) / |reference|",
         a.quantity, a.reference, a.reference_from, a.quantity
     );
     let dir = picture_dir(args, file);

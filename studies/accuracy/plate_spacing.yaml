@@ -2,6 +2,7 @@
 #   cargo run --release -- run studies/accuracy/plate_spacing.yaml --out outputs/accuracy/plate_spacing
 #   cargo run --release -- summarize outputs/accuracy/plate_spacing --accuracy --reference 0.254 --quantity period
 # Reference: the analytic period of the clamped plate, 0.254 s (figures.period_expected).
+# About 4 minutes on two cores.
 name: plate-spacing
 seed: 1
 scene:

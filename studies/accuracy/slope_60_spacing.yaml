@@ -2,6 +2,7 @@
 #   cargo run --release -- run studies/accuracy/slope_60_spacing.yaml --out outputs/accuracy/slope_60_spacing
 #   cargo run --release -- summarize outputs/accuracy/slope_60_spacing --accuracy --reference 2.6758
 # Reference: Taylor's stability number N = 5.25 for a 60 degree slope, F = 5.25 c / (gamma H) = 2.6758.
+# About 16 minutes on two cores (the 40-per-height run is 14 of them).
 name: slope-60-spacing
 seed: 1
 scene:

@@ -2,6 +2,7 @@
 #   cargo run --release -- run studies/accuracy/ucs_spacing.yaml --out outputs/accuracy/ucs_spacing
 #   cargo run --release -- summarize outputs/accuracy/ucs_spacing --accuracy --reference 9.605e6 --quantity peak_stress
 # Reference: the Mohr-Coulomb UCS 2 c cos(phi) / (1 - sin(phi)) = 9.605 MPa.
+# About 20 s on two cores.
 name: ucs-spacing
 seed: 1
 scene:

@@ -2,7 +2,7 @@
 #   cargo run --release -- run studies/accuracy/vertical_cut_spacing.yaml --out outputs/accuracy/vertical_cut_spacing
 #   cargo run --release -- summarize outputs/accuracy/vertical_cut_spacing --accuracy --reference 1.9266
 # Reference: limit analysis N = F gamma H / c = 3.78, i.e. F = 3.78 c / (gamma H) = 1.9266.
-# About 6 minutes on two cores (the 40-per-height run is most of it).
+# About 8 minutes on two cores (the 40-per-height run is most of it).
 name: vertical-cut-spacing
 seed: 1
 scene:
