@@ -1,7 +1,7 @@
 # What accuracy costs (README): the fissured brittle slope (strength reduction, residual friction) at spacings 0.5, 0.354 and 0.25 m (ratio sqrt 2; fracture.nonlocal_length = 1 m needs dx ≤ 0.5 m), one run each.
 #   cargo run --release -- run studies/accuracy/fissured_slope_spacing.yaml --out outputs/accuracy/fissured_slope_spacing
 #   cargo run --release -- summarize outputs/accuracy/fissured_slope_spacing --accuracy 
-# Reference: its finest run (no analytic answer); about 3 minutes on two cores.
+# Reference: its finest run (no analytic answer); about 6 minutes on two cores.
 name: fissured-slope-spacing
 seed: 2
 scene:
