@@ -89,6 +89,7 @@ pub fn of_frame(df: &DataFrame, key: &str, quantity: Option<&str>, reference: Op
             }
         })
         .collect();
+    let given = reference.is_some();
     let (reference, reference_from) = match reference {
         Some(r) => (r, "given"),
         None => (
@@ -101,12 +102,12 @@ pub fn of_frame(df: &DataFrame, key: &str, quantity: Option<&str>, reference: Op
     };
     let finest = levels.len() - 1;
     for (k, l) in levels.iter_mut().enumerate() {
-        if reference_from == "given" || k < finest {
+        if given || k < finest {
             l.error = l.answer.map(|a| (a - reference).abs() / reference.abs());
         }
     }
     for k in 1..levels.len() {
-        levels[k].order = observed_order(&levels, k, reference_from == "given");
+        levels[k].order = observed_order(&levels, k, given);
     }
     Ok(Accuracy { key: key.to_string(), quantity, reference, reference_from, levels })
 }

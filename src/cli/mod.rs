@@ -122,6 +122,18 @@ pub fn write_pictures(
     }
 }
 
+/// Runs one study, writing every level of a stability search into `series` as it goes
+/// (`iksph run --vtk`, `iksph reproduce --vtk`); without a series, `execute_watched`.
+pub fn execute_with_series(
+    study: &crate::study::Study,
+    seed: u64,
+    watch: crate::stability::Watch,
+    series: Option<&crate::run::vtk::Series>,
+) -> anyhow::Result<crate::run::RunResult> {
+    let observe = |s: &crate::solver::Solver, l: &crate::stability::Level| series.map_or((), |v| v.level(s, l));
+    crate::run::execute_observed(study, seed, watch, series.map(|_| &observe as crate::stability::LevelObserver))
+}
+
 /// Writes a single run's final state for ParaView into `out/vtk/` (run::vtk), and the
 /// levels' `series` (written during the run) its `.pvd`; a file that cannot be written
 /// is a warning, never a lost run.

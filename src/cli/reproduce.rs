@@ -94,11 +94,8 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
     let out = dir.join("reproduce").join(i.to_string());
     // With --vtk a stability search also writes every level's end state as it goes.
     let series = args.vtk.then(|| crate::run::vtk::Series::new(&out.join("vtk")));
-    let observe =
-        |s: &crate::solver::Solver, l: &crate::stability::Level| series.as_ref().map_or((), |v| v.level(s, l));
-    let on_level = series.as_ref().map(|_| &observe as crate::stability::LevelObserver);
     let exec = |s: &crate::study::RunSpec, watch: crate::stability::Watch| {
-        crate::run::execute_observed(&s.study, s.seed, watch, on_level)
+        super::execute_with_series(&s.study, s.seed, watch, series.as_ref())
     };
     let (outcome, wall) = execute_caught(spec, &pool, &exec, &|_| {});
     let rec = row::record(&RowSchema::of(&specs), spec, outcome.as_ref(), wall)?;

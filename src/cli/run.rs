@@ -77,10 +77,8 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     let watch = RunWatch::start(ProgressMode::auto(args.quiet));
     // With --vtk a stability search also writes every level's end state as it goes.
     let series = args.vtk.then(|| crate::run::vtk::Series::new(&out.join("vtk")));
-    let observe =
-        |s: &crate::solver::Solver, l: &crate::stability::Level| series.as_ref().map_or((), |v| v.level(s, l));
-    let on_level = series.as_ref().map(|_| &observe as crate::stability::LevelObserver);
-    let result = pool.install(|| crate::run::execute_observed(&spec.study, spec.seed, &|p| watch.update(p), on_level));
+    let result =
+        pool.install(|| super::execute_with_series(&spec.study, spec.seed, &|p| watch.update(p), series.as_ref()));
     watch.finish();
     let result = result?;
     let meta = provenance::study_provenance(&loaded.source, &study::design_hash(loaded), &loaded.overrides);
