@@ -14,7 +14,7 @@
 # rock with the fissure as a weak plane (fissures.band, default joint): 5 of the 6
 # runs end ok, SF 2.0-4.5 against 4.25 without fissures, and one
 # `unstable_at_start` (a cohesionless fissure dipping 51 deg daylights; the run's
-# error column names it). About 45 s on two cores.
+# error column names it). 45-85 s on two cores, as busy as the machine is.
 #
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3,
 # at most 10,000 steps a level)
