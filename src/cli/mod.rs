@@ -122,16 +122,32 @@ pub fn write_pictures(
     }
 }
 
-/// Runs one study, writing every level of a stability search into `series` as it goes
-/// (`iksph run --vtk`, `iksph reproduce --vtk`); without a series, `execute_watched`.
+/// The ParaView series of `--vtk` and `--vtk-every STEPS` (which implies `--vtk`) in
+/// `out/vtk/`: a stability search writes every level's end state as it goes, a dynamic
+/// run its state every STEPS steps.
+pub fn vtk_series(out: &std::path::Path, vtk: bool, every: Option<u64>) -> Option<crate::run::vtk::Series> {
+    let dir = out.join("vtk");
+    match every {
+        Some(steps) => Some(crate::run::vtk::Series::every(&dir, steps)),
+        None => vtk.then(|| crate::run::vtk::Series::new(&dir)),
+    }
+}
+
+/// Runs one study, writing every level of a stability search, or a dynamic run's state
+/// every N steps, into `series` as it goes (`iksph run --vtk [--vtk-every N]`, `iksph
+/// reproduce --vtk`); without a series, `execute_watched`.
 pub fn execute_with_series(
     study: &crate::study::Study,
     seed: u64,
     watch: crate::stability::Watch,
     series: Option<&crate::run::vtk::Series>,
 ) -> anyhow::Result<crate::run::RunResult> {
-    let observe = |s: &crate::solver::Solver, l: &crate::stability::Level| series.map_or((), |v| v.level(s, l));
-    crate::run::execute_observed(study, seed, watch, series.map(|_| &observe as crate::stability::LevelObserver))
+    let Some(series) = series else {
+        return crate::run::execute_watched(study, seed, watch);
+    };
+    let level = |s: &crate::solver::Solver, l: &crate::stability::Level| series.level(s, l);
+    let row = |s: &crate::solver::Solver| series.row(s);
+    crate::run::execute_observed(study, seed, watch, crate::run::Observers { level: Some(&level), row: Some(&row) })
 }
 
 /// Writes a single run's final state for ParaView into `out/vtk/` (run::vtk), and the

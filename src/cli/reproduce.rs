@@ -26,6 +26,10 @@ pub struct ReproduceArgs {
     /// for a stability search, every level's end state: levels/, levels.pvd).
     #[arg(long)]
     pub vtk: bool,
+    /// A run without a stability search: also its state every STEPS steps (at the
+    /// history rows, run.output_every) as a time series (steps/, steps.pvd); implies --vtk.
+    #[arg(long, value_name = "STEPS", value_parser = clap::value_parser!(u64).range(1..))]
+    pub vtk_every: Option<u64>,
 }
 
 /// The stored row of run `i`: its part, else its row of runs.parquet.
@@ -92,8 +96,7 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         seed_hex(spec.seed)
     );
     let out = dir.join("reproduce").join(i.to_string());
-    // With --vtk a stability search also writes every level's end state as it goes.
-    let series = args.vtk.then(|| crate::run::vtk::Series::new(&out.join("vtk")));
+    let series = super::vtk_series(&out, args.vtk, args.vtk_every);
     let exec = |s: &crate::study::RunSpec, watch: crate::stability::Watch| {
         super::execute_with_series(&s.study, s.seed, watch, series.as_ref())
     };
@@ -115,7 +118,7 @@ pub fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         write_json_atomic(&out.join("summary.json"), &result.summary(&spec.study))?;
         wrote.extend(["particles.parquet".to_string(), "summary.json".into()]);
         wrote.extend(super::write_pictures(&out, &spec.study, result));
-        if args.vtk {
+        if series.is_some() {
             wrote.extend(super::write_vtk(&out, result, series));
         }
     }

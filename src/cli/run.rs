@@ -44,6 +44,12 @@ pub struct RunArgs {
     /// For a run of a sweep: `iksph reproduce DIR RUN --vtk`.
     #[arg(long)]
     pub vtk: bool,
+    /// Single runs without a stability search (a plate, a specimen, a slope run on
+    /// dynamically): also the state every STEPS steps, taken at the history rows
+    /// (run.output_every), as a time series on the simulated time (vtk/steps/,
+    /// vtk/steps.pvd); implies --vtk.
+    #[arg(long, value_name = "STEPS", value_parser = clap::value_parser!(u64).range(1..))]
+    pub vtk_every: Option<u64>,
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
@@ -59,6 +65,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("outputs").join(&loaded.study.name));
     std::fs::create_dir_all(&out).with_context(|| format!("creating the output folder {}", out.display()))?;
     if loaded.study.design.is_some() {
+        if args.vtk || args.vtk_every.is_some() {
+            eprintln!(
+                "note: --vtk applies to single runs; for a run of this sweep: iksph reproduce DIR RUN_INDEX --vtk"
+            );
+        }
         sweep(&args, &loaded, &specs, out)
     } else {
         single(&args, &loaded, &specs[0], out)
@@ -70,13 +81,9 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     if args.shard.is_some() || args.fail_fast {
         eprintln!("note: --shard and --fail-fast apply to designs; this study is a single run");
     }
-    if args.vtk && loaded.study.design.is_some() {
-        eprintln!("note: --vtk applies to single runs; for a run of this sweep: iksph reproduce DIR RUN_INDEX --vtk");
-    }
     let pool = super::thread_pool(args.threads)?;
     let watch = RunWatch::start(ProgressMode::auto(args.quiet));
-    // With --vtk a stability search also writes every level's end state as it goes.
-    let series = args.vtk.then(|| crate::run::vtk::Series::new(&out.join("vtk")));
+    let series = super::vtk_series(&out, args.vtk, args.vtk_every);
     let result =
         pool.install(|| super::execute_with_series(&spec.study, spec.seed, &|p| watch.update(p), series.as_ref()));
     watch.finish();
@@ -87,7 +94,7 @@ fn single(args: &RunArgs, loaded: &LoadedStudy, spec: &RunSpec, out: PathBuf) ->
     parquet_io::write_parquet(&out.join("history.parquet"), &crate::run::tables::run_history(&result)?, &meta)?;
     atomic::write_json_atomic(&out.join("summary.json"), &summary)?;
     let mut pictures = super::write_pictures(&out, &spec.study, &result);
-    if args.vtk {
+    if series.is_some() {
         pictures.extend(super::write_vtk(&out, &result, series));
     }
     if !args.quiet {

@@ -111,17 +111,30 @@ pub fn execute(study: &Study, seed: u64) -> anyhow::Result<RunResult> {
 
 /// [`execute`], telling `watch` how a stability search is going while it runs.
 pub fn execute_watched(study: &Study, seed: u64, watch: Watch) -> anyhow::Result<RunResult> {
-    execute_observed(study, seed, watch, None)
+    execute_observed(study, seed, watch, Observers::default())
 }
 
-/// [`execute_watched`], showing `on_level` the state at the end of every level of a
-/// stability search (`vtk::Series`).
-pub fn execute_observed(
-    study: &Study,
-    seed: u64,
-    watch: Watch,
-    on_level: Option<LevelObserver>,
-) -> anyhow::Result<RunResult> {
+/// Sees a dynamic run's state at every history row (`run.output_every`).
+pub type RowObserver<'a> = &'a (dyn Fn(&Solver) + Sync);
+
+/// What a caller sees of a run's states while it runs (`vtk::Series`): the end of every
+/// level of a stability search, and every history row of a run without one.
+#[derive(Clone, Copy, Default)]
+pub struct Observers<'a> {
+    pub level: Option<LevelObserver<'a>>,
+    pub row: Option<RowObserver<'a>>,
+}
+
+impl Observers<'_> {
+    fn row(&self, solver: &Solver) {
+        if let Some(row) = self.row {
+            row(solver)
+        }
+    }
+}
+
+/// [`execute_watched`], showing `observers` the run's states as it goes.
+pub fn execute_observed(study: &Study, seed: u64, watch: Watch, observers: Observers) -> anyhow::Result<RunResult> {
     let started = Instant::now();
     let scene = scene::build(study, seed)?;
     let body = scene.body;
@@ -139,7 +152,8 @@ pub fn execute_observed(
                 Scene::Slope(s) => s.height.unwrap_or(body.height()),
                 _ => body.height(),
             };
-            let r = stability::search_observed(&mut solver, kind, a, study.run.max_steps, height, watch, on_level);
+            let r =
+                stability::search_observed(&mut solver, kind, a, study.run.max_steps, height, watch, observers.level);
             let outcome = match r.status {
                 RunStatus::Diverged => RunOutcome::Diverged(crate::solver::checks::Divergence {
                     step: solver.step,
@@ -157,6 +171,7 @@ pub fn execute_observed(
             relax::run_until_while(&mut solver, sp.max_strain / sp.strain_rate, study.run.max_steps, every, |s| {
                 let row = figures::row(study, s);
                 relax::record(s, &mut history, &row);
+                observers.row(s);
                 let get = |name: &str| row.iter().find(|(n, _)| *n == name).map_or(0.0, |r| r.1);
                 let stress = crate::scene::specimen::load_sign(sp) * get("axial_stress");
                 peak = peak.max(stress);
@@ -167,8 +182,10 @@ pub fn execute_observed(
         }
         (None, Until::Equilibrium) => {
             relax::record(&solver, &mut history, &figures::row(study, &solver));
+            observers.row(&solver);
             let r = relax::relax(&mut solver, study.run.max_steps, every, |s| {
-                relax::record(s, &mut history, &figures::row(study, s))
+                relax::record(s, &mut history, &figures::row(study, s));
+                observers.row(s);
             });
             match (r.converged, r.divergence) {
                 (_, Some(d)) => RunOutcome::Diverged(d),
@@ -189,6 +206,7 @@ pub fn execute_observed(
             let mut torn = None;
             let outcome = relax::run_until_while(&mut solver, t, study.run.max_steps, every, |s| {
                 relax::record(s, &mut history, &figures::row(study, s));
+                observers.row(s);
                 let (stretch, i, j) = bonds.most_stretched(s);
                 if stretch >= figures::INTACT_STRETCH {
                     torn = Some(tensile_instability(s, stretch, (i, j)));
@@ -198,7 +216,8 @@ pub fn execute_observed(
             torn.map_or(outcome, RunOutcome::Diverged)
         }
         (None, Until::EndTime(t)) => relax::run_until(&mut solver, t, study.run.max_steps, every, |s| {
-            relax::record(s, &mut history, &figures::row(study, s))
+            relax::record(s, &mut history, &figures::row(study, s));
+            observers.row(s);
         }),
     };
     let mut figures = figures::compute(study, &solver, &history, &body);

@@ -120,7 +120,8 @@ run: {max_steps: 4000}
     let dir = scratch("vtk-series");
     let series = iksph::run::vtk::Series::new(&dir);
     let observe = |s: &Solver, l: &iksph::stability::Level| series.level(s, l);
-    let r = iksph::run::execute_observed(&spec.study, spec.seed, &|_| {}, Some(&observe)).unwrap();
+    let observers = iksph::run::Observers { level: Some(&observe), row: None };
+    let r = iksph::run::execute_observed(&spec.study, spec.seed, &|_| {}, observers).unwrap();
     let plain = iksph::run::execute(&spec.study, spec.seed).unwrap();
     let files = series.finish(&r.solver).unwrap();
     let levels = &r.stability.as_ref().expect("a search").levels;
@@ -145,4 +146,52 @@ run: {max_steps: 4000}
     assert_eq!(pvd.matches("part=\"0\"").count(), levels.len() + 1, "{pvd}");
     assert_eq!(pvd.matches("file=\"fissures.vtp\"").count(), levels.len() + 1, "{pvd}");
     assert!(dir.join("fissures.vtp").exists());
+}
+
+/// A dynamic run with a ParaView series every N steps: a file at step 0 and at every
+/// history row N or more steps after the last one written, plus the final state; each
+/// file holds the particles as they were at its step (its `time` column is that step's
+/// simulated time, increasing), steps.pvd lists them on the simulated time with the
+/// fissures as a second part, and the run itself is the one without the series.
+#[test]
+fn a_dynamic_run_writes_its_state_every_n_steps() {
+    let loaded =
+        load_study_str(STUDY, "vtk.yaml", &["run.output_every=10".into(), "run.until={end_time: 0.01}".into()])
+            .unwrap_or_else(|e| panic!("{e}"));
+    let spec = &expand(&loaded).unwrap()[0];
+    let dir = scratch("vtk-steps");
+    let series = iksph::run::vtk::Series::every(&dir, 25);
+    let level = |s: &Solver, l: &iksph::stability::Level| series.level(s, l);
+    let row = |s: &Solver| series.row(s);
+    let observers = iksph::run::Observers { level: Some(&level), row: Some(&row) };
+    let r = iksph::run::execute_observed(&spec.study, spec.seed, &|_| {}, observers).unwrap();
+    let plain = iksph::run::execute(&spec.study, spec.seed).unwrap();
+    assert_eq!(r.solver.model.particles.x, plain.solver.model.particles.x);
+    let last = r.solver.step;
+    assert!(last > 60, "{last} steps: too few to test the interval");
+    let files = series.finish(&r.solver).unwrap();
+    // Rows every 10 steps, a state every 25 or more: steps 0, 30, 60, ... and the last.
+    let mut expected: Vec<u64> = (0..).map(|k| 30 * k).take_while(|&s| s <= last).collect();
+    if *expected.last().unwrap() != last {
+        expected.push(last);
+    }
+    let names: Vec<String> = expected.iter().map(|s| format!("steps/step_{s}.vtp")).collect();
+    assert_eq!(files[..files.len() - 1], names[..], "{files:?}");
+    assert_eq!(files.last().map(String::as_str), Some("steps.pvd"));
+    let mut previous = -1.0;
+    for file in &names {
+        let t = array(&piece(&dir.join(file)), "time");
+        assert!(t.iter().all(|&x| x == t[0]) && t[0] > previous, "{file}: time {} after {previous}", t[0]);
+        previous = t[0];
+    }
+    assert_eq!(previous, r.solver.time, "the last file is the final state");
+    let xyz = piece(&dir.join(names.last().unwrap())).points.cast_into::<f64>().unwrap();
+    let x: Vec<f64> = xyz.chunks(3).map(|c| c[0]).collect();
+    assert_eq!(x, r.solver.model.particles.x);
+    let first = piece(&dir.join(&names[0])).points.cast_into::<f64>().unwrap();
+    assert_ne!(first, xyz, "the states differ: the body moved under gravity");
+    let pvd = std::fs::read_to_string(dir.join("steps.pvd")).unwrap();
+    assert_eq!(pvd.matches("part=\"0\"").count(), names.len(), "{pvd}");
+    assert_eq!(pvd.matches("file=\"fissures.vtp\"").count(), names.len(), "{pvd}");
+    assert!(pvd.contains(&format!("timestep=\"{}\"", r.solver.time)), "{pvd}");
 }
