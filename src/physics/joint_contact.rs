@@ -11,11 +11,24 @@
 //! With the pair's unit normal n (oriented from j to i, r_ij·n ≥ 0), tangent
 //! t = (−n_y, n_x), F_ij the force on i:
 //!
-//! * normal: F_n = m_i m_j (p_i⁺/ρ_i² + p_j⁺/ρ_j² + Π_n) |f(r)| (r_ij·n), along n: the
-//!   existing compressive SPH contact (the pressure part of Eq. 7, p⁺ = max(p, 0)),
-//!   *projected on the joint normal*, so it resists interpenetration through the
-//!   particles' compression and never pulls. Π_n is Monaghan's viscosity evaluated with
-//!   the normal relative velocity only, so sliding is not viscously braked.
+//! * normal: F_n = m_i m_j (p_i⁺/ρ_i² + p_j⁺/ρ_j² + Π_n) |f(r)| (r_ij·n) + F_n^s, along n,
+//!   never pulling: the existing compressive SPH contact (the pressure part of Eq. 7,
+//!   p⁺ = max(p, 0)) *projected on the joint normal*, Π_n Monaghan's viscosity on the
+//!   normal relative velocity only (so sliding is not viscously braked), and F_n^s an
+//!   incremental **normal spring** on the joint's closure, F_n^s ← F_n^s − k_n A_ij
+//!   (v_i − v_j)·n dt with k_n = 3 M/h (M = K + 4G/3, the P-wave modulus), held at or
+//!   above minus the pressure part (an opening pair's spring remembers no more than
+//!   what undoes its pressure). **Why the spring**: pairs across a joint do not enter
+//!   the continuity equation (ξ: they are not intact), so without it nothing in the
+//!   normal force depends on how far the joint has closed: a block sank slowly into
+//!   its joint, half its weight carried by Π_n, and that fluctuating half in the
+//!   Coulomb cap let a block at 63% of its friction creep at ~0.003 dx per 1000 steps
+//!   for ever (the planar wedge failed at 81% of its limit-equilibrium strength). With
+//!   it the block stops (< 1e-8 dx per 1000 steps, `tests/all/joints.rs`). Softer
+//!   springs let a sliding block ride up on its pairs' vibrations and feel too much
+//!   friction (measured on the block sliding at 17° to the lattice: k_n = G/h −11%,
+//!   M/h −7.5%, 2 M/h −5.9%, 3 M/h −4.8% in acceleration); stiffer ones need a shorter
+//!   step: with the spring the Courant number is at most `MAX_CFL`.
 //! * tangential: an incremental spring with a Coulomb cap (the Itasca smooth-joint
 //!   model; Cundall & Strack 1979), F_s ← clamp(F_s − k_s (v_i − v_j)·t dt, ±F_max),
 //!   F_max = (c A_ij + F_n tan φ) / F_SR, with the pair's contact area
@@ -69,6 +82,16 @@ use crate::random::fissures::{Fissure, segment_crosses};
 use crate::sph::{Kernel, NeighbourList, Particles, State};
 use rayon::prelude::*;
 
+/// The joint's normal stiffness per unit area, in P-wave moduli per smoothing length:
+/// k_n = 3 M / h (README, Joints: softer springs let a sliding block ride up on its
+/// pairs' vibrations and feel too much friction).
+pub const NORMAL_STIFFNESS: f64 = 3.0;
+
+/// The largest Courant number of a model with joint contact: the normal spring's
+/// bound (the stiffest case, a joint whose band is ξ = 0 particles hit at 1 m/s, is
+/// stable at 0.3 and not at 0.4; 0.25 is the default `numerics.cfl`).
+pub const MAX_CFL: f64 = 0.25;
+
 /// A pair not cut by any fissure.
 pub const NO_FISSURE: u32 = u32::MAX;
 
@@ -95,8 +118,9 @@ pub struct JointContact {
     /// Broken rock (residual friction, no cohesion).
     pub residual: Coulomb,
     pub state: JointState,
-    /// The buffer the next `update_shear` writes the new history into.
+    /// The buffers the next `update_shear` writes the new histories into.
     spare_shear: Vec<f64>,
+    spare_normal: Vec<f64>,
     /// Set by `rest`, cleared by `update_shear`: the history is all zero and stays so
     /// (a rebuild carries zeros over, scaling keeps them), so `rest` need not refill it.
     at_rest: bool,
@@ -107,6 +131,9 @@ pub struct JointContact {
 pub struct JointState {
     /// Shear spring force (N/m) along the pair's tangent t_ij: the history.
     pub shear: Vec<f64>,
+    /// Normal spring force (N/m, ≥ 0) along n_ij: the joint's closure since the pair
+    /// became a contact, the history.
+    pub normal: Vec<f64>,
     /// The tangential force applied this step (spring plus dashpot, capped).
     pub force: Vec<f64>,
     /// Index of the first fissure (in fissure order) the pair's reference segment
@@ -121,8 +148,8 @@ impl JointState {
     /// Follows the Verlet list `nl` after a (re)build: carries each pair's shear over by
     /// (i, j), zero for new pairs, and finds the cutting fissure of every pair.
     pub fn follow(&mut self, nl: &NeighbourList, p: &Particles, near: &[Vec<u32>], fissures: &[Fissure]) {
-        let (old_off, old_idx, old_shear) = (&self.offsets, &self.indices, &self.shear);
-        let rows: Vec<(Vec<f64>, Vec<u32>)> = (0..p.len())
+        let (old_off, old_idx, old_shear, old_normal) = (&self.offsets, &self.indices, &self.shear, &self.normal);
+        let rows: Vec<(Vec<[f64; 2]>, Vec<u32>)> = (0..p.len())
             .into_par_iter()
             .map(|i| {
                 let new = nl.of(i);
@@ -134,7 +161,8 @@ impl JointState {
                     while a < old.len() && old[a] < j {
                         a += 1;
                     }
-                    shear.push(if a < old.len() && old[a] == j { old_shear[base + a] } else { 0.0 });
+                    let kept = a < old.len() && old[a] == j;
+                    shear.push(if kept { [old_shear[base + a], old_normal[base + a]] } else { [0.0; 2] });
                 }
                 let a = (p.x_ref[i], p.y_ref[i]);
                 let cut = new
@@ -152,7 +180,8 @@ impl JointState {
                 (shear, cut)
             })
             .collect();
-        self.shear = rows.iter().flat_map(|r| r.0.iter().copied()).collect();
+        self.shear = rows.iter().flat_map(|r| r.0.iter().map(|h| h[0])).collect();
+        self.normal = rows.iter().flat_map(|r| r.0.iter().map(|h| h[1])).collect();
         self.force.clear();
         self.fissure = rows.iter().flat_map(|r| r.1.iter().copied()).collect();
         self.offsets = nl.offsets.clone();
@@ -175,7 +204,14 @@ pub struct PairFrame {
 impl JointContact {
     /// Fissure faces of strength `joint`, broken rock of `residual`; no history yet.
     pub fn new(joint: Coulomb, residual: Coulomb) -> JointContact {
-        JointContact { joint, residual, state: JointState::default(), spare_shear: Vec::new(), at_rest: false }
+        JointContact {
+            joint,
+            residual,
+            state: JointState::default(),
+            spare_shear: Vec::new(),
+            spare_normal: Vec::new(),
+            at_rest: false,
+        }
     }
 
     /// The frame of the `k`-th stored pair (i, j) at separation r_ij = (dx, dy), |r| = r,
@@ -214,11 +250,11 @@ impl JointContact {
         if !cut && (broken(p.state[i]) || broken(p.state[j])) { self.residual } else { self.joint }
     }
 
-    /// The normal term p_i⁺/ρ_i² + p_j⁺/ρ_j² + Π_n of a pair: the compressive pressures
-    /// and Monaghan's viscosity on the normal relative velocity (`sound_speed` per
-    /// particle, empty without viscosity).
+    /// The normal terms of a pair per m_i m_j |f| (r·n): the compressive pressures
+    /// p_i⁺/ρ_i² + p_j⁺/ρ_j², and Monaghan's viscosity Π_n on the normal relative
+    /// velocity (`sound_speed` per particle, empty without viscosity).
     #[inline]
-    pub fn normal_term(
+    pub fn normal_terms(
         p: &Particles,
         viscosity: Option<&MonaghanViscosity>,
         h: f64,
@@ -226,63 +262,95 @@ impl JointContact {
         frame: &PairFrame,
         (i, j): (usize, usize),
         rij: [f64; 3],
-    ) -> f64 {
+    ) -> NormalTerms {
         let pressure = p.p[i].max(0.0) / (p.rho[i] * p.rho[i]) + p.p[j].max(0.0) / (p.rho[j] * p.rho[j]);
-        let pi = viscosity.map_or(0.0, |v| {
+        let viscous = viscosity.map_or(0.0, |v| {
             let vn = (p.vx[i] - p.vx[j]) * frame.n[0] + (p.vy[i] - p.vy[j]) * frame.n[1];
             let rn = rij[0] * frame.n[0] + rij[1] * frame.n[1];
             let r2 = rij[2] * rij[2];
             v.pi(h, vn * rn, r2, 0.5 * (sound_speed[i] + sound_speed[j]), 0.5 * (p.rho[i] + p.rho[j]))
         });
-        pressure + pi
+        NormalTerms { pressure, viscous }
     }
 
-    /// The acceleration of i from contact pair k = (i, j): F_n n + F_s t over m_i, with
-    /// `normal_term` = p_i⁺/ρ_i² + p_j⁺/ρ_j² + Π_n.
+    /// The normal force on i of contact pair k = (i, j), (elastic, total): the elastic
+    /// part m_i m_j (p_i⁺/ρ_i² + p_j⁺/ρ_j²)|f|(r·n) plus the normal spring, and the total
+    /// with the viscous part, never pulling.
+    #[inline]
+    fn normal_force(
+        p: &Particles,
+        frame: &PairFrame,
+        (i, j): (usize, usize),
+        terms: NormalTerms,
+        spring: f64,
+    ) -> (f64, f64) {
+        let per_term = p.mass[i] * p.mass[j] * frame.weight;
+        let elastic = per_term * terms.pressure + spring;
+        (elastic, (elastic + per_term * terms.viscous).max(0.0))
+    }
+
+    /// The acceleration of i from contact pair k = (i, j): F_n n + F_s t over m_i.
     #[inline]
     pub fn acceleration(
         &self,
         p: &Particles,
         frame: &PairFrame,
         k: usize,
-        j: usize,
-        i: usize,
-        normal_term: f64,
+        (i, j): (usize, usize),
+        terms: NormalTerms,
     ) -> [f64; 2] {
-        let an = p.mass[j] * normal_term * frame.weight;
+        let spring = self.state.normal.get(k).copied().unwrap_or(0.0);
+        let an = Self::normal_force(p, frame, (i, j), terms, spring).1 / p.mass[i];
         let at = self.state.force.get(k).copied().unwrap_or(0.0) / p.mass[i];
         [an * frame.n[0] + at * frame.t[0], an * frame.n[1] + at * frame.t[1]]
     }
 
-    /// The new shear force of a contact pair after a step dt: the spring increment, then
-    /// the Coulomb cap (c A + F_n tan φ)/F_SR, F_n the whole normal force (pressure and
-    /// viscous parts, `normal_term`).
+    /// A contact pair's step dt, (shear spring, normal spring, applied tangential force):
+    /// the normal spring follows the closure, F_n^s ← max(F_n^s − k_n A (v_i − v_j)·n dt,
+    /// −pressure part); the shear spring its increment, then the Coulomb cap
+    /// (c A + F_n tan φ)/F_SR with F_n the whole normal force (its viscous part
+    /// included: left out, a sliding block felt 12% too little friction); the applied
+    /// force adds the shear dashpot within the same cap.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    pub fn updated_shear(
+    pub fn updated_springs(
         &self,
         p: &Particles,
         frame: &PairFrame,
         k: usize,
-        i: usize,
-        j: usize,
-        normal_term: f64,
+        (i, j): (usize, usize),
+        terms: NormalTerms,
         h: f64,
         dt: f64,
         strength_factor: f64,
-    ) -> (f64, f64) {
+    ) -> [f64; 3] {
         let law = self.law(p, k, i, j);
-        let f_n = p.mass[i] * p.mass[j] * normal_term * frame.weight;
-        // An opening pair (f_n < 0, the normal viscosity can pull) carries no shear.
-        let cap = ((law.cohesion * frame.area + f_n * law.tan_phi) / strength_factor).max(0.0);
-        let vt = (p.vx[i] - p.vx[j]) * frame.t[0] + (p.vy[i] - p.vy[j]) * frame.t[1];
-        let stiffness = 0.5 * (p.shear[i] + p.shear[j]) / h * frame.area;
+        let dv = [p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]];
+        let (vn, vt) = (dv[0] * frame.n[0] + dv[1] * frame.n[1], dv[0] * frame.t[0] + dv[1] * frame.t[1]);
+        let shear_modulus = 0.5 * (p.shear[i] + p.shear[j]);
+        let p_wave_modulus = 0.5 * (p.bulk[i] + p.bulk[j]) + 4.0 / 3.0 * shear_modulus;
+        let old_normal = self.state.normal.get(k).copied().unwrap_or(0.0);
+        let pressure_force = p.mass[i] * p.mass[j] * frame.weight * terms.pressure;
+        let normal = (old_normal - NORMAL_STIFFNESS * p_wave_modulus / h * frame.area * vn * dt).max(-pressure_force);
+        let (_, total) = Self::normal_force(p, frame, (i, j), terms, normal);
+        // An opening pair (no normal force) carries no shear.
+        let cap = ((law.cohesion * frame.area + total * law.tan_phi) / strength_factor).max(0.0);
+        let stiffness = shear_modulus / h * frame.area;
         let old = self.state.shear.get(k).copied().unwrap_or(0.0);
         let spring = (old - stiffness * vt * dt).clamp(-cap, cap);
         // Critical shear dashpot of the pair (reduced mass m_i m_j/(m_i + m_j)).
         let dashpot = 2.0 * (stiffness * p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])).sqrt();
-        (spring, (spring - dashpot * vt).clamp(-cap, cap))
+        [spring, normal, (spring - dashpot * vt).clamp(-cap, cap)]
     }
+}
+
+/// A contact pair's normal terms per m_i m_j |f| (r·n) (`JointContact::normal_terms`).
+#[derive(Debug, Clone, Copy)]
+pub struct NormalTerms {
+    /// p_i⁺/ρ_i² + p_j⁺/ρ_j².
+    pub pressure: f64,
+    /// Π_n ≥ 0.
+    pub viscous: f64,
 }
 
 /// What the shear update reads besides the particles.
@@ -309,39 +377,45 @@ pub fn update_shear(
     // The new values go to spare buffers (the step reads the old history), one
     // disjoint row per particle, so the parallel gather allocates nothing per step.
     let mut shear = std::mem::take(&mut jc.spare_shear);
+    let mut normal = std::mem::take(&mut jc.spare_normal);
     let mut force = std::mem::take(&mut jc.state.force);
-    shear.resize(nl.indices.len(), 0.0);
-    force.resize(nl.indices.len(), 0.0);
+    for buf in [&mut shear, &mut normal, &mut force] {
+        buf.resize(nl.indices.len(), 0.0);
+    }
     let this = &*jc;
-    let rows = rows_mut(&mut shear, &nl.offsets).into_par_iter().zip(rows_mut(&mut force, &nl.offsets));
-    rows.enumerate().for_each(|(i, (shear_row, force_row))| {
+    let rows = rows_mut(&mut shear, &nl.offsets)
+        .into_par_iter()
+        .zip(rows_mut(&mut normal, &nl.offsets))
+        .zip(rows_mut(&mut force, &nl.offsets));
+    rows.enumerate().for_each(|(i, ((shear_row, normal_row), force_row))| {
         let first = nl.offsets[i];
-        for (a, (shear_k, force_k)) in shear_row.iter_mut().zip(force_row.iter_mut()).enumerate() {
+        for (a, force_k) in force_row.iter_mut().enumerate() {
             let k = first + a;
             let j = nl.indices[k] as usize;
             let (dx, dy) = (p.x[i] - p.x[j], p.y[i] - p.y[j]);
             let r2 = dx * dx + dy * dy;
-            (*shear_k, *force_k) = if r2 >= support2 || r2 == 0.0 || !contact(k, i, j) {
-                (0.0, 0.0)
+            [shear_row[a], normal_row[a], *force_k] = if r2 >= support2 || r2 == 0.0 || !contact(k, i, j) {
+                [0.0; 3]
             } else {
                 let r = r2.sqrt();
                 let frame = this.frame(s.fissures, p, k, i, j, [dx, dy, r], kernel.grad_factor(r));
-                let normal =
-                    JointContact::normal_term(p, s.viscosity, kernel.h, s.sound_speed, &frame, (i, j), [dx, dy, r]);
-                this.updated_shear(p, &frame, k, i, j, normal, kernel.h, s.dt, s.strength_factor)
+                let terms =
+                    JointContact::normal_terms(p, s.viscosity, kernel.h, s.sound_speed, &frame, (i, j), [dx, dy, r]);
+                this.updated_springs(p, &frame, k, (i, j), terms, kernel.h, s.dt, s.strength_factor)
             };
         }
     });
     jc.spare_shear = std::mem::replace(&mut jc.state.shear, shear);
+    jc.spare_normal = std::mem::replace(&mut jc.state.normal, normal);
     jc.state.force = force;
     jc.at_rest = false;
 }
 
 impl JointContact {
-    /// Scales every pair's shear history by r (a level's scaled start,
+    /// Scales every pair's shear and normal history by r (a level's scaled start,
     /// `stability::start`); the applied forces follow at the next `update_shear`.
     pub fn scale_history(&mut self, r: f64) {
-        self.state.shear.iter_mut().for_each(|s| *s *= r);
+        self.state.shear.iter_mut().chain(self.state.normal.iter_mut()).for_each(|s| *s *= r);
     }
 }
 
@@ -351,6 +425,7 @@ impl JointContact {
 pub fn rest(jc: &mut JointContact) {
     if !jc.at_rest {
         jc.state.shear.fill(0.0);
+        jc.state.normal.fill(0.0);
         jc.state.force.clear();
         jc.at_rest = true;
     }

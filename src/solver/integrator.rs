@@ -128,7 +128,9 @@ impl Solver {
 
     fn stable_dt(&self) -> f64 {
         let p = &self.model.particles;
-        timestep::stable_dt(self.model.cfl, self.model.kernel.h, self.model.wave_speed, &p.vx, &p.vy, &self.acc)
+        // The joint contact's normal spring is stiffer than the pressure it adds to.
+        let cfl = if self.model.joints.is_some() { self.model.cfl.min(joint_contact::MAX_CFL) } else { self.model.cfl };
+        timestep::stable_dt(cfl, self.model.kernel.h, self.model.wave_speed, &p.vx, &p.vy, &self.acc)
     }
 
     /// The loops' view of the current state.

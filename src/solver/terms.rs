@@ -199,8 +199,8 @@ impl PairTerm {
                 let Some(jc) = c.joints else { return };
                 let rij = [q.dx, q.dy, q.r2.sqrt()];
                 let frame = jc.frame(c.fissures, p, q.k, i, j, rij, q.f);
-                let normal = JointContact::normal_term(p, v.as_ref(), c.kernel.h, c.sound_speed, &frame, (i, j), rij);
-                jc.acceleration(p, &frame, q.k, j, i, normal)
+                let terms = JointContact::normal_terms(p, v.as_ref(), c.kernel.h, c.sound_speed, &frame, (i, j), rij);
+                jc.acceleration(p, &frame, q.k, (i, j), terms)
             }
             _ => return,
         };

@@ -51,11 +51,13 @@ struct Setup {
     cohesion: f64,
     /// Upper block length and height, in spacings.
     upper: (usize, usize),
+    /// ξ of the fissure band's particles.
+    xi: f64,
 }
 
 impl Default for Setup {
     fn default() -> Self {
-        Setup { alpha: 0.0, friction: 30.0, cohesion: 0.0, upper: (16, 8) }
+        Setup { alpha: 0.0, friction: 30.0, cohesion: 0.0, upper: (16, 8), xi: 0.0 }
     }
 }
 
@@ -91,7 +93,7 @@ fn blocks(s: &Setup) -> Blocks {
         }
     }
     m.fissures = vec![Fissure::from_centre(c[0], c[1], 4.0 * ll, s.alpha)];
-    scene::material::mark_fissures(&mut p, &m.fissures, DX, 0.0);
+    scene::material::mark_fissures(&mut p, &m.fissures, DX, s.xi);
     m.particles = p;
     m.monitors.clear();
     m.external = vec![[0.0; 2]; m.particles.len()];
@@ -179,29 +181,42 @@ impl Blocks {
     }
 }
 
-/// θ = 20° < φ_j = 30°: the block stays. Gravity is ramped in with damping (a sudden
-/// load would overshoot the static shear), then held for a long relaxation. (A slow
-/// residual creep, ~0.003 dx per 1000 steps at this 63% mobilisation and none at
-/// φ_j = 60°, remains: README, Known gaps.)
+/// θ = 20° < φ_j = 30°: the block stays, and stops: gravity is ramped in with damping
+/// (a sudden load would overshoot the static shear), then held for a long relaxation,
+/// with the fissure band as the paper's ξ = 0 particles and as the scenes' default rock
+/// with a weak plane (ξ = 1). Without the joint's normal spring the block crept on at
+/// ~0.003 dx per 1000 steps (its normal load carried half by the viscous Π_n of a block
+/// slowly sinking into the joint), ~0.006 dx over the last third.
 #[test]
 fn a_block_below_the_friction_angle_stays() {
-    let (slip, late) = hold_on_incline(30.0);
-    eprintln!("θ = 20°, φ = 30°: slip {:.2e} dx, of which {:.2e} dx in the last third", slip / DX, late / DX);
-    assert!(slip.abs() < 0.05 * DX, "the block moved {:.3} dx", slip / DX);
+    for xi in [0.0, 1.0] {
+        let (slip, late) = hold_on_incline(30.0, xi);
+        eprintln!(
+            "θ = 20°, φ = 30°, band ξ = {xi}: slip {:.2e} dx, of which {:.2e} dx in the last third",
+            slip / DX,
+            late / DX
+        );
+        assert!(slip.abs() < 0.05 * DX, "ξ = {xi}: the block moved {:.3} dx", slip / DX);
+        assert!(
+            late.abs() < 1e-4 * DX,
+            "ξ = {xi}: the block still creeps, {:.2e} dx over the last 2000 steps",
+            late / DX
+        );
+    }
 }
 
 /// The same block without friction slides: the test above can fail.
 #[test]
 fn a_frictionless_block_slides() {
-    let (slip, _) = hold_on_incline(0.0);
+    let (slip, _) = hold_on_incline(0.0, 0.0);
     assert!(slip.abs() > 0.5 * DX, "slip {:.3} dx", slip / DX);
 }
 
 /// Gravity at θ = 20° ramped in with heavy damping, then held for 6000 steps (0.4 s)
 /// with light damping (20/s, which would let a free block slide at ~0.17 m/s): the
 /// total slip of the upper block, and its slip over the last third.
-fn hold_on_incline(friction: f64) -> (f64, f64) {
-    let mut b = blocks(&Setup { friction, ..Default::default() });
+fn hold_on_incline(friction: f64, xi: f64) -> (f64, f64) {
+    let mut b = blocks(&Setup { friction, xi, ..Default::default() });
     b.settle(1500, 0, |b, s| b.gravity(20.0, s));
     b.solver.set_damping_coefficient(20.0);
     b.steps(4000);
@@ -357,36 +372,41 @@ fn joint_contact_conserves_momentum() {
 }
 
 /// A stiff, strong joint (φ_j = 85°, c_j = 10 MPa: it never slips) hit by a sudden
-/// shear velocity of 1 m/s: no divergence, the time step stays the Courant step of the
-/// unjointed scheme, and the motion stays bounded (no energy gain).
+/// shear velocity of 1 m/s, at the default Courant number and at the largest allowed
+/// (1, which the joint's normal spring lowers to `joint_contact::MAX_CFL`): no
+/// divergence, the time step stays the Courant step, and the motion stays bounded (no
+/// energy gain).
 #[test]
 fn a_stiff_joint_stays_stable() {
-    let mut b = blocks(&Setup { friction: 85.0, cohesion: 1.0e7, ..Default::default() });
-    let p = &mut b.solver.model.particles;
-    for &i in &b.upper {
-        p.vx[i] = b.t[0];
-        p.vy[i] = b.t[1];
+    for cfl in [0.25, 1.0] {
+        let mut b = blocks(&Setup { friction: 85.0, cohesion: 1.0e7, ..Default::default() });
+        b.solver.model.cfl = cfl;
+        let p = &mut b.solver.model.particles;
+        for &i in &b.upper {
+            p.vx[i] = b.t[0];
+            p.vy[i] = b.t[1];
+        }
+        let e0 = b.solver.kinetic_energy();
+        let m = &b.solver.model;
+        let courant = cfl.min(iksph::physics::joint_contact::MAX_CFL) * m.kernel.h / (m.wave_speed + 1.0);
+        let mut dt_min = f64::INFINITY;
+        let mut e_max = 0.0f64;
+        for _ in 0..3000 {
+            b.steps(1);
+            dt_min = dt_min.min(b.solver.dt);
+            e_max = e_max.max(b.solver.kinetic_energy() + b.solver.strain_energy());
+        }
+        let slip = b.slip();
+        eprintln!(
+            "stiff joint, CFL {cfl}: dt_min/courant {:.3}, max energy / initial {:.3}, slip {:.3} dx",
+            dt_min / courant,
+            e_max / e0,
+            slip / DX
+        );
+        assert!(dt_min > 0.99 * courant, "CFL {cfl}: time step fell to {dt_min:e} (Courant {courant:e})");
+        assert!(e_max < 1.05 * e0, "CFL {cfl}: energy grew to {e_max:e} from {e0:e}");
+        assert!(slip.abs() < 0.5 * DX, "CFL {cfl}: a joint with c_j = 10 MPa slipped {slip}");
     }
-    let e0 = b.solver.kinetic_energy();
-    let m = &b.solver.model;
-    let courant = m.cfl * m.kernel.h / (m.wave_speed + 1.0);
-    let mut dt_min = f64::INFINITY;
-    let mut e_max = 0.0f64;
-    for _ in 0..3000 {
-        b.steps(1);
-        dt_min = dt_min.min(b.solver.dt);
-        e_max = e_max.max(b.solver.kinetic_energy() + b.solver.strain_energy());
-    }
-    let slip = b.slip();
-    eprintln!(
-        "stiff joint: dt_min/courant {:.3}, max energy / initial {:.3}, slip {:.3} dx",
-        dt_min / courant,
-        e_max / e0,
-        slip / DX
-    );
-    assert!(dt_min > 0.99 * courant, "time step fell to {dt_min:e} (Courant {courant:e})");
-    assert!(e_max < 1.05 * e0, "energy grew to {e_max:e} from {e0:e}");
-    assert!(slip.abs() < 0.5 * DX, "a joint with c_j = 10 MPa slipped {slip}");
 }
 
 /// The shear history is carried over list rebuilds by (i, j): a sliding, rebuilding run
