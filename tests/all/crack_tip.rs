@@ -25,9 +25,10 @@ fn failure_stress(overrides: &[&str]) -> f64 {
 /// correction gives 4.30 MPa, the criterion's own continuum answer for a periodic row
 /// of such cracks 4.0 MPa. The SPH crack, a band of removed particles 2.2 dx high and
 /// 1.1 dx longer at each end, is longer and blunter than the line crack and fails
-/// lower (2.76, 2.91, 2.87 MPa at these spacings; the local criterion 1.86, 1.55,
-/// 1.65 MPa): the finest must lie
-/// between 60% and 85% of 4.0 MPa, which ℓ read as 2L (a factor √2) would leave.
+/// lower (3.41, 3.53, 3.58 MPa at these spacings; the local criterion 2.38, 1.74,
+/// 1.86 MPa): the finest must lie between 75% and 105% of 4.0 MPa, which ℓ read as
+/// 2L or L/2 (a factor √2 either way) would leave. (Before the joint contact's normal
+/// spring the crack faces pushed each other open and it failed at 2.76–2.91 MPa.)
 #[test]
 fn centre_cracked_plate_strength_converges_with_spacing() {
     let s: Vec<f64> =
@@ -35,7 +36,7 @@ fn centre_cracked_plate_strength_converges_with_spacing() {
     let change = (s[2] - s[1]).abs() / s[2];
     assert!(change < 0.10, "failure stress {s:?} Pa: {:.1}% between the two finest", 100.0 * change);
     let continuum = 4.0e6;
-    assert!(s[2] > 0.6 * continuum && s[2] < 0.85 * continuum, "finest {:.3e} Pa vs {continuum:.3e} Pa", s[2]);
+    assert!(s[2] > 0.75 * continuum && s[2] < 1.05 * continuum, "finest {:.3e} Pa vs {continuum:.3e} Pa", s[2]);
 }
 
 /// Without the crack the averaged stress is the uniform stress: the plate fails at σt
