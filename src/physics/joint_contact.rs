@@ -15,7 +15,9 @@
 //!   never pulling: the existing compressive SPH contact (the pressure part of Eq. 7,
 //!   p⁺ = max(p, 0)) *projected on the joint normal*, Π_n Monaghan's viscosity on the
 //!   normal relative velocity only (so sliding is not viscously braked), and F_n^s an
-//!   incremental **normal spring** on the joint's closure, F_n^s ← F_n^s − k_n A_ij
+//!   incremental **normal spring** on the closure of a fissure's faces (pairs a fissure
+//!   cuts; broken rock's central contacts interlock with it and keep F_n^s = 0),
+//!   F_n^s ← F_n^s − k_n A_ij
 //!   (v_i − v_j)·n dt with k_n = 3 M/h (M = K + 4G/3, the P-wave modulus), held at or
 //!   above minus the pressure part (an opening pair's spring remembers no more than
 //!   what undoes its pressure). **Why the spring**: pairs across a joint do not enter
@@ -26,8 +28,9 @@
 //!   for ever (the planar wedge failed at 81% of its limit-equilibrium strength). With
 //!   it the block stops (< 1e-8 dx per 1000 steps, `tests/all/joints.rs`). Softer
 //!   springs let a sliding block ride up on its pairs' vibrations and feel too much
-//!   friction (measured on the block sliding at 17° to the lattice: k_n = G/h −11%,
-//!   M/h −7.5%, 2 M/h −5.9%, 3 M/h −4.8% in acceleration); stiffer ones need a shorter
+//!   friction (measured on the block sliding at 17° to the lattice, its ξ = 0 band
+//!   with the spring too: k_n = G/h −11%, M/h −7.5%, 2 M/h −5.9%, 3 M/h −4.8% in
+//!   acceleration; −1.7% with the spring on the cut pairs only); stiffer ones need a shorter
 //!   step: with the spring the Courant number is at most `MAX_CFL`.
 //! * tangential: an incremental spring with a Coulomb cap (the Itasca smooth-joint
 //!   model; Cundall & Strack 1979), F_s ← clamp(F_s − k_s (v_i − v_j)·t dt, ±F_max),
@@ -331,7 +334,15 @@ impl JointContact {
         let p_wave_modulus = 0.5 * (p.bulk[i] + p.bulk[j]) + 4.0 / 3.0 * shear_modulus;
         let old_normal = self.state.normal.get(k).copied().unwrap_or(0.0);
         let pressure_force = p.mass[i] * p.mass[j] * frame.weight * terms.pressure;
-        let normal = (old_normal - NORMAL_STIFFNESS * p_wave_modulus / h * frame.area * vn * dt).max(-pressure_force);
+        // Only a fissure's faces have the normal spring: broken rock's central contacts
+        // on the lattice would interlock with it (the simple slope with `damaged:
+        // contact` stood to F = 9.75 with 745 of 762 particles broken).
+        let cut = self.state.fissure.get(k).is_some_and(|&c| c != NO_FISSURE);
+        let normal = if cut {
+            (old_normal - NORMAL_STIFFNESS * p_wave_modulus / h * frame.area * vn * dt).max(-pressure_force)
+        } else {
+            0.0
+        };
         let (_, total) = Self::normal_force(p, frame, (i, j), terms, normal);
         // An opening pair (no normal force) carries no shear.
         let cap = ((law.cohesion * frame.area + total * law.tan_phi) / strength_factor).max(0.0);
