@@ -276,20 +276,12 @@ impl JointContact {
         NormalTerms { pressure, viscous }
     }
 
-    /// The normal force on i of contact pair k = (i, j), (elastic, total): the elastic
-    /// part m_i m_j (p_i⁺/ρ_i² + p_j⁺/ρ_j²)|f|(r·n) plus the normal spring, and the total
-    /// with the viscous part, never pulling.
+    /// The normal force on i of contact pair k = (i, j): m_i m_j (p_i⁺/ρ_i² + p_j⁺/ρ_j² +
+    /// Π_n)|f|(r·n) plus the normal spring, never pulling.
     #[inline]
-    fn normal_force(
-        p: &Particles,
-        frame: &PairFrame,
-        (i, j): (usize, usize),
-        terms: NormalTerms,
-        spring: f64,
-    ) -> (f64, f64) {
+    fn normal_force(p: &Particles, frame: &PairFrame, (i, j): (usize, usize), terms: NormalTerms, spring: f64) -> f64 {
         let per_term = p.mass[i] * p.mass[j] * frame.weight;
-        let elastic = per_term * terms.pressure + spring;
-        (elastic, (elastic + per_term * terms.viscous).max(0.0))
+        (per_term * (terms.pressure + terms.viscous) + spring).max(0.0)
     }
 
     /// The acceleration of i from contact pair k = (i, j): F_n n + F_s t over m_i.
@@ -303,7 +295,7 @@ impl JointContact {
         terms: NormalTerms,
     ) -> [f64; 2] {
         let spring = self.state.normal.get(k).copied().unwrap_or(0.0);
-        let an = Self::normal_force(p, frame, (i, j), terms, spring).1 / p.mass[i];
+        let an = Self::normal_force(p, frame, (i, j), terms, spring) / p.mass[i];
         let at = self.state.force.get(k).copied().unwrap_or(0.0) / p.mass[i];
         [an * frame.n[0] + at * frame.t[0], an * frame.n[1] + at * frame.t[1]]
     }
@@ -343,7 +335,7 @@ impl JointContact {
         } else {
             0.0
         };
-        let (_, total) = Self::normal_force(p, frame, (i, j), terms, normal);
+        let total = Self::normal_force(p, frame, (i, j), terms, normal);
         // An opening pair (no normal force) carries no shear.
         let cap = ((law.cohesion * frame.area + total * law.tan_phi) / strength_factor).max(0.0);
         let stiffness = shear_modulus / h * frame.area;
@@ -466,7 +458,7 @@ mod tests {
         p
     }
 
-    /// A rebuild carries each pair's shear over by (i, j): pairs that stay keep their
+    /// A rebuild carries each pair's shear and normal history over by (i, j): pairs that stay keep their
     /// value, a new pair starts at zero, a pair that left is forgotten.
     #[test]
     fn shear_history_follows_the_pairs_over_a_rebuild() {
@@ -475,10 +467,11 @@ mod tests {
         assert_eq!(nl.of(0), &[1]);
         let mut s = JointState::default();
         s.follow(&nl, &p, &[], &[]);
-        // Mark each stored pair (i, j) with 10 i + j.
+        // Mark each stored pair (i, j) with 10 i + j (shear) and 100 i + j (normal).
         for i in 0..3 {
             for k in nl.offsets[i]..nl.offsets[i + 1] {
                 s.shear[k] = (10 * i) as f64 + nl.indices[k] as f64;
+                s.normal[k] = (100 * i) as f64 + nl.indices[k] as f64;
             }
         }
         // Particle 2 moves next to 0 (pair 0–2 appears), 1 moves away from 2.
@@ -487,12 +480,42 @@ mod tests {
         s.follow(&nl2, &p, &[], &[]);
         let value = |i: usize, j: u32| {
             let k = nl2.offsets[i] + nl2.of(i).iter().position(|&n| n == j).unwrap();
-            s.shear[k]
+            (s.shear[k], s.normal[k])
         };
-        assert_eq!((value(0, 1), value(1, 0)), (1.0, 10.0));
-        assert_eq!((value(0, 2), value(2, 0)), (0.0, 0.0));
+        assert_eq!((value(0, 1), value(1, 0)), ((1.0, 1.0), (10.0, 100.0)));
+        assert_eq!((value(0, 2), value(2, 0)), ((0.0, 0.0), (0.0, 0.0)));
         assert!(nl2.of(1).iter().all(|&j| j != 2));
         assert_eq!(s.fissure, vec![NO_FISSURE; nl2.pairs()]);
+    }
+
+    /// The normal spring of a cut pair by hand: closing at 1 m/s for dt = 0.01 s with
+    /// k_n = 3 M/h (M = K + 4G/3 = 7/3, h = 1) and A = 4 gives 3·(7/3)·4·0.01 = 0.28;
+    /// opening undoes it and stops at minus the pressure part (0 without pressure,
+    /// −0.2 with p/ρ² terms of 0.1); an uncut (broken-rock) pair has no spring.
+    #[test]
+    fn the_normal_spring_resists_closure_and_never_pulls() {
+        let mut p = row(&[0.0, 1.0]);
+        let fissure = Fissure::from_centre(0.5, 0.0, 4.0, 90.0);
+        let nl = NeighbourList::build(&p.x, &p.y, 1.6, 0.1);
+        let mut jc = JointContact::new(Coulomb::new(30.0, 0.0), Coulomb::new(30.0, 0.0));
+        jc.state.follow(&nl, &p, &[vec![0u32], vec![0u32]], &[fissure]);
+        let frame = jc.frame(&[fissure], &p, 0, 0, 1, [-1.0, 0.0, 1.0], -2.0);
+        assert!((frame.n[0] + 1.0).abs() < 1e-12 && frame.n[1].abs() < 1e-12 && (frame.area - 4.0).abs() < 1e-12);
+        let none = NormalTerms { pressure: 0.0, viscous: 0.0 };
+        (p.vx[0], p.vx[1]) = (0.5, -0.5);
+        let [_, closed, _] = jc.updated_springs(&p, &frame, 0, (0, 1), none, 1.0, 0.01, 1.0);
+        assert!((closed - 0.28).abs() < 1e-12, "{closed}");
+        jc.state.normal[0] = closed;
+        (p.vx[0], p.vx[1]) = (-0.5, 0.5);
+        let [_, open, _] = jc.updated_springs(&p, &frame, 0, (0, 1), none, 1.0, 0.02, 1.0);
+        assert!(open.abs() < 1e-12, "{open}");
+        let pressed = NormalTerms { pressure: 0.1, viscous: 0.0 };
+        let [_, open, _] = jc.updated_springs(&p, &frame, 0, (0, 1), pressed, 1.0, 0.02, 1.0);
+        assert!((open + 0.2).abs() < 1e-12, "{open}");
+        jc.state.follow(&nl, &p, &[vec![], vec![]], &[]);
+        let uncut = jc.frame(&[], &p, 0, 0, 1, [-1.0, 0.0, 1.0], -2.0);
+        (p.vx[0], p.vx[1]) = (0.5, -0.5);
+        assert_eq!(jc.updated_springs(&p, &uncut, 0, (0, 1), none, 1.0, 0.01, 1.0)[1], 0.0);
     }
 
     /// A pair cut by a fissure uses the fissure's normal, oriented from j to i, and its
