@@ -158,14 +158,14 @@ impl JointState {
                 let new = nl.of(i);
                 let old: &[u32] = if old_off.len() == p.len() + 1 { &old_idx[old_off[i]..old_off[i + 1]] } else { &[] };
                 let base = if old.is_empty() { 0 } else { old_off[i] };
-                let mut shear = Vec::with_capacity(new.len());
+                let mut history = Vec::with_capacity(new.len());
                 let mut a = 0;
                 for &j in new {
                     while a < old.len() && old[a] < j {
                         a += 1;
                     }
                     let kept = a < old.len() && old[a] == j;
-                    shear.push(if kept { [old_shear[base + a], old_normal[base + a]] } else { [0.0; 2] });
+                    history.push(if kept { [old_shear[base + a], old_normal[base + a]] } else { [0.0; 2] });
                 }
                 let a = (p.x_ref[i], p.y_ref[i]);
                 let cut = new
@@ -180,7 +180,7 @@ impl JointState {
                             .unwrap_or(NO_FISSURE)
                     })
                     .collect();
-                (shear, cut)
+                (history, cut)
             })
             .collect();
         self.shear = rows.iter().flat_map(|r| r.0.iter().map(|h| h[0])).collect();
