@@ -11,10 +11,11 @@
 #
 # Fissure faces are frictional joints (fissures.friction_angle, default 30 deg;
 # fissures.cohesion, default 0; README "Joints"), and the particles on a fissure are
-# rock with the fissure as a weak plane (fissures.band, default joint): 5 of the 6
-# runs end ok, SF 2.0-4.5 against 4.25 without fissures, and one
-# `unstable_at_start` (a cohesionless fissure dipping 51 deg daylights; the run's
-# error column names it). 45-85 s on two cores, as busy as the machine is.
+# rock with the fissure as a weak plane (fissures.band, default joint): all 6 runs
+# end ok, SF 3.0-4.5 against 4.25 without fissures (README "Quickstart"; a run whose
+# cohesionless fissure daylights steeper than its friction angle would end
+# `unstable_at_start`, its error column naming the fissure). About a minute on two
+# cores, set-up included (59 s measured on an idle machine, 2026-12-17).
 #
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3,
 # at most 10,000 steps a level)
