@@ -3,9 +3,9 @@
 # case shares its seed: common random numbers, so the cases compare pairwise).
 #   40 runs:  cargo run --release -- run studies/paper/condition_c.yaml
 #   summary:  cargo run --release -- summarize outputs/paper-condition-c
-#   smoke test (2 runs, coarse, a few minutes):
+#   smoke test (2 runs, coarse, about a minute each):
 #     cargo run --release -- run studies/paper/condition_c.yaml --out outputs/smoke-c \
-#       --set scene.spacing=20.0 --set design.replicates=1 \
+#       --set scene.spacing=10.0 --set design.replicates=1 \
 #       --set 'design.grid={fissures.count: [10, 40]}'
 #
 # Section (Fig. 6 of the paper gives only its extents, 486 m high and 509 m long, and
@@ -21,6 +21,17 @@
 # the base, rho g H = 12.4 MPa, is close to the rock-mass UCS 2c cos(phi)/(1 - sin(phi))
 # = 12.9 MPa, so the slope is near its limit and SF lands in a range where the fissures
 # matter.
+#
+# Brittle IKSPH rock (Eq. 8-9) judged on the stress averaged over a rock-mass length
+# l = 20 m (fracture.nonlocal_length; README "Crack-tip strength": with the paper's
+# local criterion a fissure tip's stress grows like 1/sqrt(dx) and the answer depends
+# on the spacing), broken rock keeping a residual Mohr-Coulomb strength at the
+# material's 40° (fracture.damaged: residual, so one failure does not cascade through
+# the slope), and fissures as rough frictional joints, phi_j = 40° (a basic friction
+# angle of about 30° plus about 10° of roughness), no cohesion (assumed: the paper's
+# fissures are frictionless bands, but with those, and with smooth 30° joints, the
+# long fissures that dip 45° cut out blocks that slide under their own weight, and
+# the run ends unstable_at_start; README "Known gaps").
 #
 # Fissures: Q = N/(509 x 486 m²) over the 509 x 486 m box (`region`), so the grid
 # gives the count N = Q·S directly: 10, 20, 30, 40; length normal(20 m, 2 m) (A2);
@@ -49,12 +60,13 @@ material:
   cohesion: 3.0e6
   friction_angle: 40.0
 gravity: 9.81
-fracture: {coupling: pairwise, damaged: contact}
+fracture: {coupling: pairwise, damaged: residual, nonlocal_length: 20.0}
 heterogeneity:
   weibull_m: 10.0
   properties: [youngs_modulus, cohesion, tensile_strength]
   mean_is: mean
 fissures:
+  friction_angle: 40.0
   count: 20
   region: [[0, 0], [509, 486]]
   length: {normal: {mean: 20.0, sd: 2.0}}

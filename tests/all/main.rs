@@ -15,6 +15,7 @@ mod fracture_coupling;
 mod hard_cases;
 mod heterogeneity;
 mod joints;
+mod paper_conditions;
 mod queries;
 mod quickstart;
 mod runner;
