@@ -37,12 +37,10 @@
 # count = 20; length normal(20 m, 2 m) (A2); dip normal(θ, 5°), the grid's θ.
 #
 # Resolution: spacing 6 m, about 4 500 solid particles (the paper used 140 824, i.e.
-# about 1.3 m). Measured on one core: 4-5 ms per step at this spacing. A relaxation
-# stops at run.max_steps = 30 000 steps, and with SF between 1 and 2 the search
-# (step 0.25, tolerance 0.05) needs at most about 9 of them, so a run takes at most
-# about 20 minutes and the 40 runs at most about 7.5 hours on two cores (usually
-# less: most levels converge well before the cap). Halving the spacing costs about
-# 8x (4x particles, 2x steps per relaxation).
+# about 1.3 m). Measured on condition A (2026-12-18, two cores, one run per core):
+# 13 000-21 000 steps and 3-5 minutes a run (one run 64 000 steps, 15 minutes), the
+# 40 runs in 88 minutes, all ok; of 452 levels one stopped at run.max_steps = 30 000.
+# Halving the spacing costs about 8x (4x particles, 2x steps per relaxation).
 name: paper-condition-b
 seed: 2021
 scene:
