@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)] // each test module uses a different part
 
+use iksph::output::parquet_io::read_parquet;
+use iksph::output::table::{ColumnData, Table};
 use iksph::run::{RunResult, execute};
 use iksph::study::{expand, load_study};
 use std::path::{Path, PathBuf};
@@ -49,6 +51,30 @@ pub fn command(args: &[&str]) -> Command {
     let mut c = without_slurm(Command::new(BIN));
     c.args(args);
     c
+}
+
+/// `iksph run STUDY` (a path under the crate) on two threads into `dir` with `--set`
+/// overrides, outside any SLURM job: its runs table and its levels (histories) table.
+pub fn sweep(study: &str, dir: &Path, overrides: &[&str]) -> (Table, Table) {
+    let study = Path::new(env!("CARGO_MANIFEST_DIR")).join(study);
+    let mut c = command(&["run", s(&study), "--quiet", "--threads", "2", "--out", s(dir)]);
+    for o in overrides {
+        c.args(["--set", o]);
+    }
+    let out = c.output().unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let runs = read_parquet(&dir.join("runs.parquet")).unwrap().0;
+    let levels = read_parquet(&dir.join("histories.parquet")).unwrap().0;
+    (runs, levels)
+}
+
+/// Every level converged or ran away: no verdict from a relaxation that ran out of steps.
+pub fn assert_levels_converge_or_run_away(levels: &Table) {
+    let Some(ColumnData::Str(reasons)) = levels.column("stop_reason") else { panic!("stop_reason column") };
+    assert!(
+        reasons.iter().all(|r| r == "converged" || r == "runaway"),
+        "every level converges or runs away: {reasons:?}"
+    );
 }
 
 pub fn iksph(args: &[&str]) -> Output {
