@@ -15,7 +15,8 @@
 # end ok, SF 3.0-4.5 against 4.25 without fissures (README "Quickstart"; a run whose
 # cohesionless fissure daylights steeper than its friction angle would end
 # `unstable_at_start`, its error column naming the fissure). About a minute on two
-# cores, set-up included (59 s measured on an idle machine, 2026-12-17).
+# cores, set-up included (measured on an idle machine: 59 s on 2026-12-17, 79 s on
+# 2026-12-18 with the same answers).
 #
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3,
 # at most 10,000 steps a level)
