@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod charts;
+pub mod crack_history;
 pub mod export;
 pub mod plots;
 pub mod run_pictures;

@@ -4,7 +4,7 @@
 use crate::analysis::export::{Format, emit, from_polars, to_text};
 use crate::analysis::summary::{read_runs, summarize as summary};
 use crate::analysis::sweep_data::SweepRuns;
-use crate::output::merge::{RUNS_DIR, RUNS_FILE, merge_dir};
+use crate::output::merge::{HISTORIES_FILE, RUNS_DIR, RUNS_FILE, merge_dir};
 use crate::output::parquet_io::{read_parquet, read_parquet_metadata};
 use crate::output::provenance::{KEY_STUDY_YAML, get, overrides_of};
 use crate::output::table::{Column, Table};
@@ -37,7 +37,8 @@ pub struct SummarizeArgs {
     pub wide: bool,
     /// Also draw the sweep's pictures (PNG): SF by case, SF histogram and CDF per case,
     /// convergence with the number of runs, Spearman sensitivity, and the same for crack
-    /// counts when runs crack. Written into --plot-dir.
+    /// counts when runs crack; tensile and shear cracks against the load factor per case
+    /// (cracks_by_factor.png, from histories.parquet). Written into --plot-dir.
     #[arg(long)]
     pub plot: bool,
     /// Where --plot and --accuracy write their pictures (default: DIR/pictures, or
@@ -227,6 +228,22 @@ fn accuracy(
     Ok(ExitCode::SUCCESS)
 }
 
+/// `cracks_by_factor.png` from the histories table beside the runs table: the picture,
+/// or a note saying why there is none.
+fn crack_history(file: &Path, dir: &Path, data: &SweepRuns, source: &str) -> anyhow::Result<Result<PathBuf, String>> {
+    use crate::analysis::crack_history::{paths, picture_by_factor};
+    let histories = file.with_file_name(HISTORIES_FILE);
+    if !histories.exists() {
+        return Ok(Err(format!("no {} beside the runs table: no crack history picture", histories.display())));
+    }
+    let paths = paths(&read_runs(&histories)?).with_context(|| histories.display().to_string())?;
+    let path = dir.join("cracks_by_factor.png");
+    Ok(match picture_by_factor(&path, data, &paths, source)? {
+        true => Ok(path),
+        false => Err("no level has cracks and none failed: no crack history picture".to_string()),
+    })
+}
+
 pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
     if !args.threshold.is_finite() {
         bail!("--threshold {} must be a finite number", args.threshold);
@@ -250,7 +267,12 @@ pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
         let dir = picture_dir(&args, &file);
         let data = SweepRuns::from_frame(&runs, &case_keys, &sampled)?;
         let source = args.path.display().to_string();
-        let (written, notes) = crate::analysis::sweep_pictures::write_all(&dir, &data, args.threshold, &source)?;
+        let (mut written, mut notes) =
+            crate::analysis::sweep_pictures::write_all(&dir, &data, args.threshold, &source)?;
+        match crack_history(&file, &dir, &data, &source)? {
+            Ok(p) => written.push(p),
+            Err(note) => notes.push(note),
+        }
         eprintln!("wrote {} pictures into {}", written.len(), dir.display());
         for n in notes {
             eprintln!("note: {n}");
