@@ -23,3 +23,4 @@ mod slope;
 mod slurm;
 mod studies;
 mod vtk;
+mod wing_cracks;
