@@ -8,6 +8,7 @@
 
 use anyhow::{Context, anyhow};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::Once;
 
@@ -156,51 +157,91 @@ pub fn particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Resu
 fn draw_particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Result<()> {
     register_font();
     let err = draw_err(path);
+    let (w, h, scale) = map_size(map, 820.0);
+    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(&err)?;
+    draw_map_on(&root, title, map, scale, 20, true).map_err(&err)?;
+    root.present().map_err(&err)?;
+    Ok(())
+}
+
+/// Pixel size of a map whose longer side is `plot_px`, and its scale (pixels per m).
+fn map_size(map: &ParticleMap, plot_px: f64) -> (u32, u32, f64) {
     let (x0, x1) = padded_range(map.x.iter().copied());
     let (y0, y1) = padded_range(map.y.iter().copied());
-    let plot_px = 820.0;
     let scale = plot_px / (x1 - x0).max(y1 - y0);
     let (w, h) = (((x1 - x0) * scale) as u32 + 110, ((y1 - y0) * scale) as u32 + 130);
-    let radius = ((0.5 * map.spacing * scale).ceil() as i32).max(1);
-    {
-        let root = BitMapBackend::new(path, (w.max(420), h)).into_drawing_area();
+    (w.max(420), h, scale)
+}
+
+/// Several particle maps side by side (`panels`: caption and map, on a grid of
+/// `columns`), under one title; each map to the same scale.
+pub fn particle_maps(path: &Path, title: &str, panels: &[(String, ParticleMap)], columns: usize) -> anyhow::Result<()> {
+    atomically(path, |tmp| {
+        register_font();
+        let err = draw_err(tmp);
+        let Some((_, first)) = panels.first() else { return Err(anyhow!("no panels to draw")) };
+        let (w, h, scale) = map_size(first, 560.0);
+        let columns = columns.clamp(1, panels.len());
+        let rows = panels.len().div_ceil(columns);
+        let root = BitMapBackend::new(tmp, (w * columns as u32, h * rows as u32 + 70)).into_drawing_area();
         root.fill(&WHITE).map_err(&err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (FONT, 20))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(&err)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .label_style((FONT, 13))
-            .draw()
-            .map_err(&err)?;
-        for (k, &(name, color)) in map.legend.iter().enumerate() {
-            let count = map.class.iter().filter(|&&c| c == k).count();
-            let dots = (0..map.x.len())
-                .filter(|&i| map.class[i] == k)
-                .map(|i| Circle::new((map.x[i], map.y[i]), radius, color.filled()));
-            chart
-                .draw_series(dots)
-                .map_err(&err)?
-                .label(format!("{name} ({count})"))
-                .legend(move |(x, y)| Circle::new((x + 8, y), 5, color.filled()));
+        let body = root.titled(title, (FONT, 22)).map_err(&err)?;
+        // One legend for all panels, in a strip above them, where it covers no particle.
+        let (strip, body) = body.split_vertically(34);
+        let style = TextStyle::from((FONT, 15)).pos(Pos::new(HPos::Left, VPos::Center));
+        let mut at = 70;
+        for &(name, color) in first.legend {
+            strip.draw(&Circle::new((at, 17), 6, color.filled())).map_err(&err)?;
+            strip.draw(&Text::new(name.to_string(), (at + 12, 17), style.clone())).map_err(&err)?;
+            at += 30 + 9 * name.chars().count() as i32;
         }
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(&err)?;
+        for ((caption, map), area) in panels.iter().zip(body.split_evenly((rows, columns))) {
+            draw_map_on(&area, caption, map, scale, 17, false).map_err(&err)?;
+        }
         root.present().map_err(&err)?;
+        Ok(())
+    })
+}
+
+fn draw_map_on<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    map: &ParticleMap,
+    scale: f64,
+    title_size: u32,
+    legend: bool,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (x0, x1) = padded_range(map.x.iter().copied());
+    let (y0, y1) = padded_range(map.y.iter().copied());
+    let radius = ((0.5 * map.spacing * scale).ceil() as i32).max(1);
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, title_size))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").label_style((FONT, 13)).draw()?;
+    for (k, &(name, color)) in map.legend.iter().enumerate() {
+        let count = map.class.iter().filter(|&&c| c == k).count();
+        let dots = (0..map.x.len())
+            .filter(|&i| map.class[i] == k)
+            .map(|i| Circle::new((map.x[i], map.y[i]), radius, color.filled()));
+        chart
+            .draw_series(dots)?
+            .label(format!("{name} ({count})"))
+            .legend(move |(x, y)| Circle::new((x + 8, y), 5, color.filled()));
     }
+    if !legend {
+        return Ok(());
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
     Ok(())
 }
 

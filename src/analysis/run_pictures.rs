@@ -5,6 +5,7 @@
 //! | `curve.png` | specimen | axial stress (MPa) against axial strain (%) |
 //! | `damage.png` | anything that can break or yield | final particles by state (intact, tensile, shear, fissure; plastic for Mohr–Coulomb) |
 //! | `levels.png` | stability analysis | monitor displacement at the end of each level against the factor, stable and failed levels apart |
+//! | `failure_sequence.png` | stability analysis with fracture that found a failure | the first failed level's cracks in the order they formed: at its start, after a quarter, half and all of its new cracks (where the failure starts, which way the slip surface runs, what breaks up after) |
 //! | `cracks.png` | brittle or fissured runs with a history | tensile and shear crack counts over the run |
 //! | `monitors.png` | dynamic runs (plate) | monitor displacement over time |
 
@@ -67,6 +68,9 @@ pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<Str
         let y = format!("{name} displacement at the level's end (m)");
         plots::line_chart(&out.join("levels.png"), Labels { title: &title, x: "factor", y: &y }, &series)?;
         wrote.push("levels.png".to_string());
+        if model.fracture.is_some() && failure_sequence(&out.join("failure_sequence.png"), study, r)? {
+            wrote.push("failure_sequence.png".to_string());
+        }
     }
     if model.fracture.is_some()
         && r.stability.is_none()
@@ -138,4 +142,78 @@ fn damage(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<()> {
     ];
     let title = format!("{}: final state", study.name);
     plots::particle_map(path, &title, &ParticleMap { x: &x, y: &y, class: &class, legend: &legend, spacing: model.dx })
+}
+
+/// The first failed level's cracks in the order they formed (`failed_at`), drawn on
+/// the particles' reference positions: the level's start state (the stable state it
+/// began from) and the states after a quarter, half and all of its new cracks. `false`
+/// (nothing drawn) without a failed level or with fewer than four new cracks.
+///
+/// The final state alone shows everything that broke while the crest moved 0.02·H,
+/// including the break-up of the sliding mass; the order shows the mechanism (for the
+/// paper's simple slope: a shear band from the toe to the band below the crest, then
+/// the wedge above it).
+fn failure_sequence(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<bool> {
+    let Some(st) = &r.stability else { return Ok(false) };
+    let Some(high) = st.sf_high else { return Ok(false) };
+    let Some(failing) = st.levels.iter().rev().find(|l| !l.stable && l.factor == high) else { return Ok(false) };
+    let before = st
+        .levels
+        .iter()
+        .find(|l| l.stable && l.factor == failing.start_factor)
+        .map_or(0, |l| (l.cracks_tensile + l.cracks_shear) as usize);
+    let p = &r.solver.model.particles;
+    let solids: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
+    let mut cracked: Vec<usize> = solids
+        .iter()
+        .copied()
+        .filter(|&i| matches!(p.state[i], State::Tensile | State::Shear) && p.failed_at[i].is_finite())
+        .collect();
+    cracked.sort_by(|&a, &b| p.failed_at[a].total_cmp(&p.failed_at[b]).then(a.cmp(&b)));
+    let before = before.min(cracked.len());
+    let new = cracked.len() - before;
+    if new < 4 {
+        return Ok(false);
+    }
+    let mut order = vec![usize::MAX; p.len()];
+    for (k, &i) in cracked.iter().enumerate() {
+        order[i] = k;
+    }
+    let x: Vec<f64> = solids.iter().map(|&i| p.x_ref[i]).collect();
+    let y: Vec<f64> = solids.iter().map(|&i| p.y_ref[i]).collect();
+    let legend = [
+        ("intact", INTACT),
+        ("cracked before the level", RGBColor(110, 110, 110)),
+        ("new tensile crack", TENSILE),
+        ("new shear crack", SHEAR),
+        ("fissure", FISSURE),
+    ];
+    let class_at = |shown: usize| -> Vec<usize> {
+        solids
+            .iter()
+            .map(|&i| match (p.state[i], order[i]) {
+                (State::Fissure, _) => 4,
+                (_, k) if k < before => 1,
+                (State::Tensile, k) if k < shown => 2,
+                (State::Shear, k) if k < shown => 3,
+                _ => 0,
+            })
+            .collect()
+    };
+    let steps = [(0, "at its start"), (new / 4, "a quarter of its new cracks"), (new / 2, "half"), (new, "all")];
+    let classes: Vec<Vec<usize>> = steps.iter().map(|&(k, _)| class_at(before + k)).collect();
+    let panels: Vec<(String, plots::ParticleMap)> = steps
+        .iter()
+        .zip(&classes)
+        .map(|(&(k, what), class)| {
+            let caption = format!("{what}: {} cracks", before + k);
+            (caption, plots::ParticleMap { x: &x, y: &y, class, legend: &legend, spacing: r.solver.model.dx })
+        })
+        .collect();
+    let title = format!(
+        "{}: the failed level F = {high} (from {}), its cracks in the order they formed",
+        study.name, failing.start_factor
+    );
+    plots::particle_maps(path, &title, &panels, 2)?;
+    Ok(true)
 }

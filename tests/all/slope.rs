@@ -216,3 +216,40 @@ fn fully_broken_residual_slope_fails_at_tan_phi_r_over_tan_beta() {
         );
     }
 }
+
+/// The paper's simple slope at a 2 m spacing (46 particles, 2 s): a brittle slope
+/// that fails gets `failure_sequence.png` beside `damage.png`, its first failed level's
+/// cracks in the order they formed; a Mohr–Coulomb slope (no fracture, no crack order)
+/// gets none.
+#[test]
+fn a_failed_brittle_slope_draws_its_failure_sequence() {
+    use crate::common::{iksph, s, scratch};
+    let png = |p: &std::path::Path| std::fs::read(p).is_ok_and(|b| b.starts_with(b"\x89PNG"));
+    let study = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/paper/simple_slope.yaml");
+    let out = scratch("slope/failure_sequence");
+    let o = iksph(&["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet", "--set", "scene.spacing=2.0"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(png(&out.join("damage.png")) && png(&out.join("failure_sequence.png")));
+    let plastic = scratch("slope/failure_sequence_mc");
+    let o = iksph(&[
+        "run",
+        s(&study),
+        "--out",
+        s(&plastic),
+        "--quiet",
+        "--set",
+        "scene.spacing=2.0",
+        "--set",
+        "material.model=mohr_coulomb",
+        "--set",
+        "material.dilation_angle=0",
+        "--set",
+        "material.tensile_strength=null",
+        "--set",
+        "fracture=null",
+        "--set",
+        "analysis.max_factor=2.0",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(png(&plastic.join("levels.png")) && !plastic.join("failure_sequence.png").exists());
+}
