@@ -100,9 +100,11 @@ pub fn paths(df: &DataFrame) -> Result<BTreeMap<u64, RunPath>> {
     Ok(out)
 }
 
-/// A case's mean curve: (factor, mean, 95% interval) while at least half its runs
-/// stand.
-pub fn curve(runs: &[&RunPath], mode: Mode) -> Vec<(f64, f64, Option<(f64, f64)>)> {
+/// One point of a case's curve: factor, mean count, its 95% interval.
+pub type CurvePoint = (f64, f64, Option<(f64, f64)>);
+
+/// A case's mean curve while at least half its runs stand.
+pub fn curve(runs: &[&RunPath], mode: Mode) -> Vec<CurvePoint> {
     let mut factors: Vec<f64> = runs.iter().flat_map(|r| r.stable.iter().map(|c| c.factor)).collect();
     factors.sort_by(f64::total_cmp);
     factors.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
