@@ -14,7 +14,7 @@
 # = 0.63 MPa sqrt(m)), so the initiation stress does not depend on the spacing.
 #
 #   cargo run --release -- run studies/paper/inclined_flaw.yaml --out outputs/inclined-flaw
-#   (5,300 particles, about 3 minutes on one core; damage.png shows the wings)
+#   (5,300 particles, 7,800 steps, 2-4 minutes on one core; damage.png shows the wings)
 name: inclined-flaw
 seed: 3
 scene:
