@@ -245,6 +245,87 @@ fn draw_map_on<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A diverging colour for `v` on a scale symmetric about zero (`limit` > 0): blue for
+/// negative (compression), white at zero, red for positive (tension).
+pub fn diverging(v: f64, limit: f64) -> RGBColor {
+    let t = (v / limit).clamp(-1.0, 1.0);
+    let mix = |a: u8, b: u8, f: f64| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
+    let (end, f) = if t < 0.0 { ((33, 102, 172), -t) } else { ((178, 24, 43), t) };
+    RGBColor(mix(247, end.0, f), mix(247, end.1, f), mix(247, end.2, f))
+}
+
+/// A particle map coloured by a value per particle on a diverging scale symmetric
+/// about zero, with a colour bar (`unit`: the bar's label).
+pub struct FieldMap<'a> {
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    pub value: &'a [f64],
+    pub spacing: f64,
+    pub unit: &'a str,
+}
+
+/// Writes a field map to `path` (PNG): the particles coloured by value, a colour bar
+/// on the right from −limit to +limit, where limit is the largest |value|.
+pub fn field_map(path: &Path, title: &str, map: &FieldMap) -> anyhow::Result<()> {
+    atomically(path, |tmp| {
+        register_font();
+        let err = draw_err(tmp);
+        let (x0, x1) = padded_range(map.x.iter().copied());
+        let (y0, y1) = padded_range(map.y.iter().copied());
+        let scale = 760.0 / (x1 - x0).max(y1 - y0);
+        let (w, h) = (((x1 - x0) * scale) as u32 + 110, ((y1 - y0) * scale) as u32 + 130);
+        let limit = map.value.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { m });
+        let limit = if limit > 0.0 { limit } else { 1.0 };
+        let root = BitMapBackend::new(tmp, (w.max(420) + 130, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(&err)?;
+        let (plot, bar) = root.split_horizontally(w.max(420));
+        let radius = ((0.5 * map.spacing * scale).ceil() as i32).max(1);
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(title, (FONT, 18))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(&err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .label_style((FONT, 13))
+            .draw()
+            .map_err(&err)?;
+        let dots = (0..map.x.len())
+            .filter(|&i| map.value[i].is_finite())
+            .map(|i| Circle::new((map.x[i], map.y[i]), radius, diverging(map.value[i], limit).filled()));
+        chart.draw_series(dots).map_err(&err)?;
+        let mut bar_chart = ChartBuilder::on(&bar)
+            .margin_top(50)
+            .margin_bottom(60)
+            .margin_right(10)
+            .y_label_area_size(80)
+            .caption(map.unit, (FONT, 14))
+            .build_cartesian_2d(0.0..1.0, -limit..limit)
+            .map_err(&err)?;
+        bar_chart
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_label_formatter(&|v| format!("{v:.3}"))
+            .label_style((FONT, 13))
+            .draw()
+            .map_err(&err)?;
+        let n = 100;
+        let cells = (0..n).map(|k| {
+            let (a, b) = (-limit + 2.0 * limit * k as f64 / n as f64, -limit + 2.0 * limit * (k + 1) as f64 / n as f64);
+            Rectangle::new([(0.0, a), (1.0, b)], diverging(0.5 * (a + b), limit).filled())
+        });
+        bar_chart.draw_series(cells).map_err(&err)?;
+        root.present().map_err(&err)?;
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -263,6 +344,20 @@ mod tests {
         assert_eq!(bytes[..8], PNG);
         // Nothing else is left in the folder (the temporary file was renamed).
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn the_diverging_scale_is_white_at_zero_and_saturates_at_the_limit() {
+        assert_eq!(diverging(0.0, 2.0), RGBColor(247, 247, 247));
+        assert_eq!(diverging(-2.0, 2.0), RGBColor(33, 102, 172));
+        assert_eq!(diverging(5.0, 2.0), RGBColor(178, 24, 43));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("stress.png");
+        let (x, y): (Vec<f64>, Vec<f64>) = (0..100).map(|k| ((k % 10) as f64, (k / 10) as f64)).unzip();
+        let value: Vec<f64> = x.iter().map(|x| x - 4.5).collect();
+        let map = FieldMap { x: &x, y: &y, value: &value, spacing: 1.0, unit: "σ1 (MPa)" };
+        field_map(&path, "field", &map).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap()[..8], PNG);
     }
 
     #[test]

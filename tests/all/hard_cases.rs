@@ -211,3 +211,46 @@ fn the_plate_without_artificial_stress_reports_the_tensile_instability() {
     assert!(m.contains("tensile instability") && m.contains("step ") && m.contains("stretched"), "{m}");
     assert!(r.solver.time < 0.1 * 0.254, "detected at t = {} s", r.solver.time);
 }
+
+/// The spread of σ1 (Pa, tension positive) over the solid particles more than three
+/// spacings from every edge of the confined-specimen study, and its mean.
+fn interior_sigma1(overrides: &[&str]) -> (f64, f64) {
+    let r = run_study("tests/all/confined_specimen.yaml", overrides);
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let p = &r.solver.model.particles;
+    let (dx, edge) = (0.02, 0.06);
+    let v: Vec<f64> = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Solid && p.x[i] > edge && p.x[i] < 1.0 - edge)
+        .filter(|&i| p.y[i] > edge && p.y[i] < 1.0 - edge)
+        .map(|i| iksph::analysis::run_pictures::largest_principal(p.p[i], p.txx[i], p.tyy[i], p.txy[i]))
+        .collect();
+    assert!(v.len() > 1000, "{} interior particles at dx = {dx}", v.len());
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let sd = (v.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt();
+    (mean, sd)
+}
+
+/// A specimen in uniaxial compression (3–5 MPa axially, the sides free) has σ1 ≈ 0
+/// throughout its interior: the stress field `stress.png` draws is uniform where it
+/// must be (a control for the confined case below).
+#[test]
+fn an_unconfined_specimen_has_a_uniform_lateral_stress() {
+    let (mean, sd) = interior_sigma1(&["scene.confining_pressure=0"]);
+    assert!(mean.abs() < 0.1e6 && sd < 0.1e6, "σ1 mean {mean:.3e} Pa, spread {sd:.3e} Pa");
+}
+
+/// Found by hand with `stress.png` (2026-12-18), not fixed: under a confining pressure
+/// p_c = 1 MPa the interior's σ1 should be −p_c everywhere, but its mean is +0.05 MPa
+/// (the confinement does not reach the interior) and the field develops a striped
+/// pattern of ±4 MPa, spread 1.3 MPa (E = 10 GPa; at E = 0.1 GPa the particles of the
+/// central band disorder), with or without a flaw, at strain rates 0.5 and 0.1/s. The
+/// suspects:
+/// the pre-stress p = p_c of `scene::specimen` against the side load p_c·dx per edge
+/// particle, which the surface particles' SPH pressure force does not balance exactly.
+/// README "Known gaps".
+#[test]
+#[ignore = "confined specimen: striped stress field, README Known gaps"]
+fn a_confined_specimen_has_a_uniform_lateral_stress() {
+    let (mean, sd) = interior_sigma1(&[]);
+    assert!((mean + 1.0e6).abs() < 0.1e6 && sd < 0.1e6, "σ1 mean {mean:.3e} Pa, spread {sd:.3e} Pa");
+}
