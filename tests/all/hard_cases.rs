@@ -239,17 +239,13 @@ fn an_unconfined_specimen_has_a_uniform_lateral_stress() {
     assert!(mean.abs() < 0.1e6 && sd < 0.1e6, "σ1 mean {mean:.3e} Pa, spread {sd:.3e} Pa");
 }
 
-/// Found by hand with `stress.png` (2026-12-18), not fixed: under a confining pressure
-/// p_c = 1 MPa the interior's σ1 should be −p_c everywhere, but its mean is +0.05 MPa
-/// (the confinement does not reach the interior) and the field develops a striped
-/// pattern of ±4 MPa, spread 1.3 MPa (E = 10 GPa; at E = 0.1 GPa the particles of the
-/// central band disorder), with or without a flaw, at strain rates 0.5 and 0.1/s. The
-/// suspects:
-/// the pre-stress p = p_c of `scene::specimen` against the side load p_c·dx per edge
-/// particle, which the surface particles' SPH pressure force does not balance exactly.
-/// README "Known gaps".
+/// A confined specimen (p_c = 1 MPa on its sides, 3–5 MPa axially) has σ1 = −p_c
+/// throughout its interior. Found by hand with `stress.png` (2026-12-18) and fixed:
+/// the confining traction was stored per particle before the solver sorted the
+/// particles by cell and was not reordered with them, so it pushed on whichever
+/// particles took the edge columns' indices: the interior's mean σ1 was +0.05 MPa
+/// and the field striped, ±4 MPa (spread 1.3 MPa).
 #[test]
-#[ignore = "confined specimen: striped stress field, README Known gaps"]
 fn a_confined_specimen_has_a_uniform_lateral_stress() {
     let (mean, sd) = interior_sigma1(&[]);
     assert!((mean + 1.0e6).abs() < 0.1e6 && sd < 0.1e6, "σ1 mean {mean:.3e} Pa, spread {sd:.3e} Pa");
