@@ -7,6 +7,7 @@
 //! pictures look the same on every machine, with or without system fonts.
 
 use anyhow::{Context, anyhow};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
@@ -157,7 +158,7 @@ pub fn particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Resu
 fn draw_particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Result<()> {
     register_font();
     let err = draw_err(path);
-    let (w, h, scale) = map_size(map, 820.0);
+    let (w, h, scale) = map_size(map.x, map.y, 820.0);
     let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
     root.fill(&WHITE).map_err(&err)?;
     draw_map_on(&root, title, map, scale, 20, true).map_err(&err)?;
@@ -165,13 +166,36 @@ fn draw_particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Res
     Ok(())
 }
 
-/// Pixel size of a map whose longer side is `plot_px`, and its scale (pixels per m).
-fn map_size(map: &ParticleMap, plot_px: f64) -> (u32, u32, f64) {
-    let (x0, x1) = padded_range(map.x.iter().copied());
-    let (y0, y1) = padded_range(map.y.iter().copied());
+/// Pixel size of a map of the points (x, y) whose longer side is `plot_px`, and its
+/// scale (pixels per m).
+fn map_size(x: &[f64], y: &[f64], plot_px: f64) -> (u32, u32, f64) {
+    let (x0, x1) = padded_range(x.iter().copied());
+    let (y0, y1) = padded_range(y.iter().copied());
     let scale = plot_px / (x1 - x0).max(y1 - y0);
     let (w, h) = (((x1 - x0) * scale) as u32 + 110, ((y1 - y0) * scale) as u32 + 130);
     (w.max(420), h, scale)
+}
+
+type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The axes of a map of the points (x, y) on `root`, to scale, captioned `title`.
+fn map_chart<'a, DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    x: &[f64],
+    y: &[f64],
+    title_size: u32,
+) -> Result<MapChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let (x0, x1) = padded_range(x.iter().copied());
+    let (y0, y1) = padded_range(y.iter().copied());
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, title_size))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").label_style((FONT, 13)).draw()?;
+    Ok(chart)
 }
 
 /// Several particle maps side by side (`panels`: caption and map, on a grid of
@@ -181,7 +205,7 @@ pub fn particle_maps(path: &Path, title: &str, panels: &[(String, ParticleMap)],
         register_font();
         let err = draw_err(tmp);
         let Some((_, first)) = panels.first() else { return Err(anyhow!("no panels to draw")) };
-        let (w, h, scale) = map_size(first, 560.0);
+        let (w, h, scale) = map_size(first.x, first.y, 560.0);
         let columns = columns.clamp(1, panels.len());
         let rows = panels.len().div_ceil(columns);
         let root = BitMapBackend::new(tmp, (w * columns as u32, h * rows as u32 + 70)).into_drawing_area();
@@ -212,16 +236,8 @@ fn draw_map_on<DB: DrawingBackend>(
     title_size: u32,
     legend: bool,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let (x0, x1) = padded_range(map.x.iter().copied());
-    let (y0, y1) = padded_range(map.y.iter().copied());
     let radius = ((0.5 * map.spacing * scale).ceil() as i32).max(1);
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, (FONT, title_size))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").label_style((FONT, 13)).draw()?;
+    let mut chart = map_chart(root, title, map.x, map.y, title_size)?;
     for (k, &(name, color)) in map.legend.iter().enumerate() {
         let count = map.class.iter().filter(|&&c| c == k).count();
         let dots = (0..map.x.len())
@@ -270,31 +286,14 @@ pub fn field_map(path: &Path, title: &str, map: &FieldMap) -> anyhow::Result<()>
     atomically(path, |tmp| {
         register_font();
         let err = draw_err(tmp);
-        let (x0, x1) = padded_range(map.x.iter().copied());
-        let (y0, y1) = padded_range(map.y.iter().copied());
-        let scale = 760.0 / (x1 - x0).max(y1 - y0);
-        let (w, h) = (((x1 - x0) * scale) as u32 + 110, ((y1 - y0) * scale) as u32 + 130);
+        let (w, h, scale) = map_size(map.x, map.y, 760.0);
         let limit = map.value.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { m });
         let limit = if limit > 0.0 { limit } else { 1.0 };
-        let root = BitMapBackend::new(tmp, (w.max(420) + 130, h)).into_drawing_area();
+        let root = BitMapBackend::new(tmp, (w + 130, h)).into_drawing_area();
         root.fill(&WHITE).map_err(&err)?;
-        let (plot, bar) = root.split_horizontally(w.max(420));
+        let (plot, bar) = root.split_horizontally(w);
         let radius = ((0.5 * map.spacing * scale).ceil() as i32).max(1);
-        let mut chart = ChartBuilder::on(&plot)
-            .caption(title, (FONT, 18))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(&err)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .label_style((FONT, 13))
-            .draw()
-            .map_err(&err)?;
+        let mut chart = map_chart(&plot, title, map.x, map.y, 18).map_err(&err)?;
         let dots = (0..map.x.len())
             .filter(|&i| map.value[i].is_finite())
             .map(|i| Circle::new((map.x[i], map.y[i]), radius, diverging(map.value[i], limit).filled()));

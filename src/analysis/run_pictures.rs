@@ -222,24 +222,23 @@ fn failure_sequence(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result
 }
 
 /// The largest principal stress of the final state, σ1 = (σxx + σyy)/2 +
-/// √(((σxx − σyy)/2)² + σxy²) with σ = −p·I + τ (tension positive), of the solid
-/// particles, in MPa.
+/// √(((σxx − σyy)/2)² + σxy²) (tension positive), of the solid particles, in MPa.
 fn principal_stress(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<()> {
     let p = &r.solver.model.particles;
     let solids: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
     let x: Vec<f64> = solids.iter().map(|&i| p.x[i]).collect();
     let y: Vec<f64> = solids.iter().map(|&i| p.y[i]).collect();
-    let value: Vec<f64> =
-        solids.iter().map(|&i| 1e-6 * largest_principal(p.p[i], p.txx[i], p.tyy[i], p.txy[i])).collect();
+    let value: Vec<f64> = solids.iter().map(|&i| 1e-6 * largest_principal(p.stress(i))).collect();
     let title = format!("{}: largest principal stress σ1, final state", study.name);
     let map = plots::FieldMap { x: &x, y: &y, value: &value, spacing: r.solver.model.dx, unit: "σ1 (MPa), + tension" };
     plots::field_map(path, &title, &map)
 }
 
-/// σ1 of the in-plane stress −p·I + τ (Pa, tension positive).
-pub fn largest_principal(p: f64, txx: f64, tyy: f64, txy: f64) -> f64 {
-    let (sxx, syy) = (txx - p, tyy - p);
-    0.5 * (sxx + syy) + (0.25 * (sxx - syy).powi(2) + txy * txy).sqrt()
+/// The largest in-plane principal stress of a total stress (σxx, σyy, σxy, σzz), as
+/// `Particles::stress` gives it (Pa, tension positive; σzz is left out).
+pub fn largest_principal(stress: [f64; 4]) -> f64 {
+    let [sxx, syy, sxy, _] = stress;
+    0.5 * (sxx + syy) + (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt()
 }
 
 #[cfg(test)]
@@ -248,14 +247,11 @@ mod tests {
 
     #[test]
     fn the_largest_principal_stress_by_hand() {
-        // Uniaxial compression 10 MPa along y, no lateral stress: σ1 = 0 whatever the
-        // split of σ into −p·I and τ = σ + p·I.
-        let (sxx, syy, sxy) = (0.0, -10.0e6, 0.0);
-        let p = 5.0e6;
-        assert!((largest_principal(p, sxx + p, syy + p, sxy) - 0.0).abs() < 1e-6);
-        // Pure shear τxy = 3 MPa: σ1 = +3 MPa (tension at 45°).
-        assert!((largest_principal(0.0, 0.0, 0.0, 3.0e6) - 3.0e6).abs() < 1e-6);
+        // Uniaxial compression 10 MPa along y, no lateral stress: σ1 = 0, whatever σzz.
+        assert!((largest_principal([0.0, -10.0e6, 0.0, -2.0e6]) - 0.0).abs() < 1e-6);
+        // Pure shear σxy = 3 MPa: σ1 = +3 MPa (tension at 45°).
+        assert!((largest_principal([0.0, 0.0, 3.0e6, 0.0]) - 3.0e6).abs() < 1e-6);
         // Biaxial compression −1 and −4 MPa: σ1 = −1 MPa.
-        assert!((largest_principal(2.5e6, 1.5e6, -1.5e6, 0.0) + 1.0e6).abs() < 1e-6);
+        assert!((largest_principal([-1.0e6, -4.0e6, 0.0, -1.0e6]) + 1.0e6).abs() < 1e-6);
     }
 }

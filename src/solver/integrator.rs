@@ -71,17 +71,7 @@ impl Solver {
     /// evaluates the initial accelerations.
     pub fn new(mut model: Model) -> Solver {
         let order = neighbours::cell_order(&model.particles.x, &model.particles.y, model.kernel.support());
-        model.particles.permute(&order);
-        if !model.external.is_empty() {
-            // Per particle, like the particles' own arrays: the same reorder (without it
-            // a confining traction acted on whichever particles took the edge columns'
-            // indices, README "Known gaps" before 2026-12-18).
-            let old = std::mem::take(&mut model.external);
-            model.external = order.iter().map(|&i| old[i]).collect();
-        }
-        for m in &mut model.monitors {
-            m.particle = order.iter().position(|&o| o == m.particle).expect("monitor particle exists");
-        }
+        model.permute(&order);
         let skin = 0.25 * model.dx;
         let nl = NeighbourList::build(&model.particles.x, &model.particles.y, model.kernel.support(), skin);
         let n = model.particles.len();

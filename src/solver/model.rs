@@ -86,4 +86,20 @@ impl Model {
     pub fn has_walls(&self) -> bool {
         self.particles.kind.contains(&crate::sph::Kind::Wall)
     }
+
+    /// Reorders everything held per particle by `order` (order[k] = old index of the
+    /// new k-th particle): the particles' arrays, the external accelerations and the
+    /// monitors' indices. (Before 2026-12-18 the external accelerations kept the old
+    /// order, so a confining traction pushed on whichever particles took the edge
+    /// columns' indices.)
+    pub fn permute(&mut self, order: &[usize]) {
+        self.particles.permute(order);
+        if !self.external.is_empty() {
+            let old = std::mem::take(&mut self.external);
+            self.external = order.iter().map(|&i| old[i]).collect();
+        }
+        for m in &mut self.monitors {
+            m.particle = order.iter().position(|&o| o == m.particle).expect("monitor particle exists");
+        }
+    }
 }

@@ -222,7 +222,7 @@ fn interior_sigma1(overrides: &[&str]) -> (f64, f64) {
     let v: Vec<f64> = (0..p.len())
         .filter(|&i| p.kind[i] == Kind::Solid && p.x[i] > edge && p.x[i] < 1.0 - edge)
         .filter(|&i| p.y[i] > edge && p.y[i] < 1.0 - edge)
-        .map(|i| iksph::analysis::run_pictures::largest_principal(p.p[i], p.txx[i], p.tyy[i], p.txy[i]))
+        .map(|i| iksph::analysis::run_pictures::largest_principal(p.stress(i)))
         .collect();
     assert!(v.len() > 1000, "{} interior particles at dx = {dx}", v.len());
     let mean = v.iter().sum::<f64>() / v.len() as f64;
