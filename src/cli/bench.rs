@@ -25,9 +25,19 @@ pub struct BenchArgs {
     /// fracture model against the elastic one.
     #[arg(long)]
     pub specimen: bool,
+    /// Time the paper's rock slope (condition A2, replicate 0) at this spacing (m)
+    /// instead of the plate: set-up and cost per step of its first gravity level, with
+    /// the nonlocal strength and with the local criterion, on one thread and, with
+    /// `--threads` other than 1, on that many too. The paper's 140,824 particles on the
+    /// shipped section are a spacing of about 1.07 m; the shipped sweeps use 6 m.
+    #[arg(long, value_name = "SPACING")]
+    pub slope: Option<f64>,
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
+    if let Some(spacing) = args.slope {
+        return bench_slope(spacing, args.steps, args.threads);
+    }
     let pool = super::thread_pool(args.threads)?;
     let ours = pool.install(|| crate::run::bench::plate(args.particles, args.steps))?;
     let mut report = json!({ "iksph": ours });
@@ -46,6 +56,29 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     }
     if args.specimen {
         report["specimen"] = pool.install(|| crate::run::bench::specimen(args.particles, args.steps))?;
+    }
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The slope on one thread and on `threads`, in one run, with the speed-up.
+fn bench_slope(spacing: f64, steps: u64, threads: usize) -> anyhow::Result<ExitCode> {
+    anyhow::ensure!(
+        spacing.is_finite() && (0.5..=50.0).contains(&spacing),
+        "--slope: the spacing must be between 0.5 and 50 m (got {spacing})"
+    );
+    let one = super::thread_pool(1)?.install(|| crate::run::bench::slope(spacing, steps))?;
+    let mut report = json!({ "slope_1_thread": one });
+    let pool = super::thread_pool(threads)?;
+    if pool.current_num_threads() != 1 {
+        let many = pool.install(|| crate::run::bench::slope(spacing, steps))?;
+        let speedup = |k: &str| {
+            report["slope_1_thread"][k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN)
+                / many[k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN)
+        };
+        let s = json!({ "nonlocal": speedup("nonlocal"), "local": speedup("local") });
+        report[format!("slope_{}_threads", pool.current_num_threads())] = many;
+        report["thread_speedup"] = s;
     }
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(ExitCode::SUCCESS)

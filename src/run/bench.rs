@@ -166,6 +166,64 @@ fn time_specimen(study: &str, base: &[String], sets: &[&str], steps: u64) -> any
     }))
 }
 
+/// The paper's rock slope (`studies/paper/condition_a.yaml`, case A2: fl = 20 m,
+/// replicate 0) at `spacing`: the set-up (scene, neighbour lists, the nonlocal
+/// averaging list) and `steps` steps of its first gravity level (material limits on,
+/// the level's damping), with the study's nonlocal strength (ℓ = 20 m) and with the
+/// local criterion in its place, whose difference is the cost of the averaging.
+pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
+    const STUDY: &str = include_str!("../../studies/paper/condition_a.yaml");
+    let base = [
+        format!("scene.spacing={spacing}"),
+        "design=null".to_string(),
+        "fissures.length.normal.mean=20.0".to_string(),
+    ];
+    let mut out = serde_json::Map::new();
+    for (name, sets) in [("nonlocal", &[][..]), ("local", &["fracture.nonlocal_length=null"][..])] {
+        let mut all = base.to_vec();
+        all.extend(sets.iter().map(|s| s.to_string()));
+        let loaded = crate::study::load_study_str(STUDY, "condition_a.yaml", &all)?;
+        let spec = crate::study::expand(&loaded)?.remove(0);
+        let started = Instant::now();
+        let scene = crate::scene::build(&spec.study, spec.seed)?;
+        let mut solver = Solver::new(scene.model);
+        let setup = started.elapsed().as_secs_f64();
+        solver.begin_relaxation();
+        let (pairs, builds) = (solver.pair_visits, solver.nl.builds);
+        let (started, cpu_before) = (Instant::now(), process_cpu_seconds());
+        for _ in 0..steps {
+            solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
+        }
+        let secs = started.elapsed().as_secs_f64();
+        let cpu = process_cpu_seconds().zip(cpu_before).map(|(b, a)| b - a);
+        let n = solver.model.particles.len();
+        let averaging_pairs = solver.averaging_pairs();
+        out.insert(
+            name.into(),
+            json!({
+                "particles": n,
+                "solid_particles": solver.model.particles.count(crate::sph::Kind::Solid),
+                "spacing": spacing,
+                "threads": rayon::current_num_threads(),
+                "setup_seconds": setup,
+                "steps": steps,
+                "dt": solver.dt,
+                "seconds_per_step": secs / steps as f64,
+                "cpu_seconds_per_step": cpu.map(|c| c / steps as f64),
+                "ns_per_particle_step": secs * 1e9 / (steps as f64 * n as f64),
+                "neighbour_pairs": solver.nl.pairs(),
+                "averaging_pairs": averaging_pairs,
+                "neighbour_builds": solver.nl.builds - builds,
+                "pair_interactions_per_second": (solver.pair_visits - pairs) as f64 / secs,
+                "active_effects": solver.effects.names(&solver.model),
+            }),
+        );
+    }
+    let per = |k: &str| out[k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN);
+    out.insert("averaging_share".into(), json!(1.0 - per("local") / per("nonlocal")));
+    Ok(Value::Object(out))
+}
+
 /// What the timed steps cost: wall and CPU seconds, pair visits, neighbour rebuilds.
 struct Timing {
     secs: f64,

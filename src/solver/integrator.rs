@@ -123,6 +123,11 @@ impl Solver {
         solver
     }
 
+    /// Pairs in the nonlocal strength's averaging list (0 without one).
+    pub fn averaging_pairs(&self) -> usize {
+        self.nonlocal.as_ref().map_or(0, |n| n.list.pairs())
+    }
+
     fn stable_dt(&self) -> f64 {
         let p = &self.model.particles;
         // The joint contact's normal spring is stiffer than the pressure it adds to.
