@@ -42,8 +42,6 @@
 //! neighbours are a second Verlet list of radius R, built only when asked for and
 //! rebuilt with the kernel's list (`solver::nonlocal`).
 
-use crate::sph::NeighbourList;
-
 /// κ = R/ℓ (see the module doc): m = 0.6108 → κ = π m².
 pub const RADIUS_PER_LENGTH: f64 = 1.172;
 
@@ -59,43 +57,37 @@ pub fn weight(r2: f64, radius2: f64) -> f64 {
     if q > 0.0 { q * q } else { 0.0 }
 }
 
-/// What the average reads of the particles: current positions, volumes, stresses
-/// (σxx, σyy, σxy, σzz, tension positive) and whether a particle takes part (intact
-/// solid).
-pub struct Field<'a> {
-    pub x: &'a [f64],
-    pub y: &'a [f64],
-    pub volume: &'a [f64],
-    pub stress: &'a [[f64; 4]],
-    pub takes_part: &'a [bool],
+/// One particle as the average reads it: its current position, its volume (0 for a
+/// particle that takes no part: broken, a fissure band without a weak plane, a wall)
+/// and its stress (σxx, σyy, σxy, σzz, tension positive). Packed into one cache line
+/// because the average gathers ~(R/dx)² neighbours per particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(64))]
+pub struct Sample {
+    pub x: f64,
+    pub y: f64,
+    pub volume: f64,
+    pub stress: [f64; 4],
 }
 
-/// σ̄_i over i itself and the neighbours of row i in `list` (index order, so the sum is
-/// the same on any number of threads) that take part and are not `hidden` (a flag per
-/// stored pair, empty for none). `None` when i itself does not take part.
-pub fn averaged_stress(
-    i: usize,
-    list: &NeighbourList,
-    hidden: &[bool],
-    field: &Field,
-    radius: f64,
-) -> Option<[f64; 4]> {
-    if !field.takes_part[i] {
+/// σ̄_i over i itself and its `visible` neighbours (those it can see, in index order,
+/// so the sum is the same on any number of threads); a neighbour of volume 0 takes no
+/// part. `None` when i itself does not take part.
+pub fn averaged_stress(i: usize, visible: &[u32], samples: &[Sample], radius: f64) -> Option<[f64; 4]> {
+    let own = samples[i];
+    if own.volume == 0.0 {
         return None;
     }
     let r2max = radius * radius;
-    let own = field.volume[i];
-    let mut sum = field.stress[i].map(|s| own * s);
-    let mut total = own;
-    for k in list.offsets[i]..list.offsets[i + 1] {
-        let j = list.indices[k] as usize;
-        if !field.takes_part[j] || (!hidden.is_empty() && hidden[k]) {
-            continue;
-        }
-        let (dx, dy) = (field.x[i] - field.x[j], field.y[i] - field.y[j]);
-        let w = weight(dx * dx + dy * dy, r2max) * field.volume[j];
+    let mut sum = own.stress.map(|s| own.volume * s);
+    let mut total = own.volume;
+    for &j in visible {
+        let other = &samples[j as usize];
+        let (dx, dy) = (own.x - other.x, own.y - other.y);
+        // A volume of 0 gives w = 0: the neighbour is skipped like one out of reach.
+        let w = weight(dx * dx + dy * dy, r2max) * other.volume;
         if w > 0.0 {
-            for (s, v) in sum.iter_mut().zip(field.stress[j]) {
+            for (s, v) in sum.iter_mut().zip(other.stress) {
                 *s += w * v;
             }
             total += w;
@@ -108,6 +100,11 @@ pub fn averaged_stress(
 mod tests {
     use super::*;
     use crate::physics::fracture::principal_extremes;
+    use crate::sph::NeighbourList;
+
+    fn samples(x: &[f64], y: &[f64], volume: &[f64], stress: &[[f64; 4]]) -> Vec<Sample> {
+        (0..x.len()).map(|i| Sample { x: x[i], y: y[i], volume: volume[i], stress: stress[i] }).collect()
+    }
 
     /// Plane-strain mode-I tip field for K = 1 (tip at the origin, crack along −x).
     fn tip_field(x: f64, y: f64, nu: f64) -> [f64; 4] {
@@ -178,18 +175,17 @@ mod tests {
         let n = x.len();
         let list = NeighbourList::build(&x, &y, 3.5, 0.25);
         let mut stress = vec![[1.0, -2.0, 0.5, 0.3]; n];
-        let mut takes_part = vec![true; n];
+        let mut volume = vec![1.0; n];
         // A broken neighbour of the centre with a wild stress: left out.
         let centre = 4 * 9 + 4;
         stress[centre + 1] = [1e9; 4];
-        takes_part[centre + 1] = false;
-        let volume = vec![1.0; n];
-        let field = Field { x: &x, y: &y, volume: &volume, stress: &stress, takes_part: &takes_part };
-        let s = averaged_stress(centre, &list, &[], &field, 3.5).unwrap();
+        volume[centre + 1] = 0.0;
+        let field = samples(&x, &y, &volume, &stress);
+        let s = averaged_stress(centre, list.of(centre), &field, 3.5).unwrap();
         for (a, b) in s.iter().zip([1.0, -2.0, 0.5, 0.3]) {
             assert!((a - b).abs() < 1e-12, "{s:?}");
         }
-        assert!(averaged_stress(centre + 1, &list, &[], &field, 3.5).is_none());
+        assert!(averaged_stress(centre + 1, list.of(centre + 1), &field, 3.5).is_none());
     }
 
     #[test]
@@ -200,13 +196,11 @@ mod tests {
         let centre = 4 * 9 + 4;
         let mut stress = vec![[0.0; 4]; n];
         stress[centre] = [10.0, 0.0, 0.0, 0.0];
-        let (volume, takes_part) = (vec![1.0; n], vec![true; n]);
-        let field = Field { x: &x, y: &y, volume: &volume, stress: &stress, takes_part: &takes_part };
-        let s = averaged_stress(centre, &list, &[], &field, 3.5).unwrap();
+        let field = samples(&x, &y, &vec![1.0; n], &stress);
+        let s = averaged_stress(centre, list.of(centre), &field, 3.5).unwrap();
         assert!(s[0] > 0.0 && s[0] < 2.0, "{s:?}");
-        // With every pair hidden only the particle itself is left.
-        let hidden = vec![true; list.pairs()];
-        let s = averaged_stress(centre, &list, &hidden, &field, 3.5).unwrap();
+        // With every neighbour hidden only the particle itself is left.
+        let s = averaged_stress(centre, &[], &field, 3.5).unwrap();
         assert_eq!(s[0], 10.0);
     }
 
