@@ -27,7 +27,8 @@ pub struct BenchArgs {
     pub specimen: bool,
     /// Time the paper's rock slope (condition A2, replicate 0) at this spacing (m)
     /// instead of the plate: set-up and cost per step of its first gravity level, with
-    /// the nonlocal strength and with the local criterion, on one thread and, with
+    /// the nonlocal strength (exact and over blocks) and with the local criterion, on
+    /// one thread and, with
     /// `--threads` other than 1, on that many too. The paper's 140,824 particles on the
     /// shipped section are a spacing of about 1.07 m; the shipped sweeps use 6 m.
     #[arg(long, value_name = "SPACING")]
@@ -76,7 +77,11 @@ fn bench_slope(spacing: f64, steps: u64, threads: usize) -> anyhow::Result<ExitC
             report["slope_1_thread"][k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN)
                 / many[k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN)
         };
-        let s = json!({ "nonlocal": speedup("nonlocal"), "local": speedup("local") });
+        let s = json!({
+            "nonlocal_exact": speedup("nonlocal_exact"),
+            "nonlocal_blocks": speedup("nonlocal_blocks"),
+            "local": speedup("local"),
+        });
         report[format!("slope_{}_threads", pool.current_num_threads())] = many;
         report["thread_speedup"] = s;
     }

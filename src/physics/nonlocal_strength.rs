@@ -96,6 +96,27 @@ pub fn averaged_stress(i: usize, visible: &[u32], samples: &[Sample], radius: f6
     Some(sum.map(|s| s / total))
 }
 
+/// The coarse-grained σ̄ at a point: the same bell-weighted mean over `seen` samples
+/// that stand for blocks of particles (each at its centroid, with its total volume and
+/// its volume-mean stress), the point's own block among them. `None` when no sample
+/// has weight.
+pub fn block_average(x: f64, y: f64, seen: &[u32], samples: &[Sample], radius: f64) -> Option<[f64; 4]> {
+    let r2max = radius * radius;
+    let (mut sum, mut total) = ([0.0; 4], 0.0);
+    for &b in seen {
+        let block = &samples[b as usize];
+        let (dx, dy) = (x - block.x, y - block.y);
+        let w = weight(dx * dx + dy * dy, r2max) * block.volume;
+        if w > 0.0 {
+            for (s, v) in sum.iter_mut().zip(block.stress) {
+                *s += w * v;
+            }
+            total += w;
+        }
+    }
+    (total > 0.0).then(|| sum.map(|s| s / total))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -169,17 +169,20 @@ fn time_specimen(study: &str, base: &[String], sets: &[&str], steps: u64) -> any
 /// The paper's rock slope (`studies/paper/condition_a.yaml`, case A2: fl = 20 m,
 /// replicate 0) at `spacing`: the set-up (scene, neighbour lists, the nonlocal
 /// averaging list) and `steps` steps of its first gravity level (material limits on,
-/// the level's damping), with the study's nonlocal strength (ℓ = 20 m) and with the
-/// local criterion in its place, whose difference is the cost of the averaging.
+/// the level's damping), with the study's nonlocal strength (ℓ = 20 m) averaged
+/// exactly and over blocks (`fracture.nonlocal_block`, automatic), and with the local
+/// criterion in its place, whose difference is the cost of the averaging.
 pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
     const STUDY: &str = include_str!("../../studies/paper/condition_a.yaml");
-    let base = [
-        format!("scene.spacing={spacing}"),
-        "design=null".to_string(),
-        "fissures.length.normal.mean=20.0".to_string(),
-    ];
+    let base =
+        [format!("scene.spacing={spacing}"), "design=null".to_string(), "fissures.length.normal.mean=20.0".to_string()];
     let mut out = serde_json::Map::new();
-    for (name, sets) in [("nonlocal", &[][..]), ("local", &["fracture.nonlocal_length=null"][..])] {
+    let forms: [(&str, &[&str]); 3] = [
+        ("nonlocal_exact", &["fracture.nonlocal_block=1"]),
+        ("nonlocal_blocks", &[]),
+        ("local", &["fracture.nonlocal_length=null"]),
+    ];
+    for (name, sets) in forms {
         let mut all = base.to_vec();
         all.extend(sets.iter().map(|s| s.to_string()));
         let loaded = crate::study::load_study_str(STUDY, "condition_a.yaml", &all)?;
@@ -213,6 +216,7 @@ pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
                 "ns_per_particle_step": secs * 1e9 / (steps as f64 * n as f64),
                 "neighbour_pairs": solver.nl.pairs(),
                 "averaging_pairs": averaging_pairs,
+                "averaging_block": solver.effects.nonlocal_block(),
                 "neighbour_builds": solver.nl.builds - builds,
                 "pair_interactions_per_second": (solver.pair_visits - pairs) as f64 / secs,
                 "active_effects": solver.effects.names(&solver.model),
@@ -220,7 +224,9 @@ pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
         );
     }
     let per = |k: &str| out[k]["seconds_per_step"].as_f64().unwrap_or(f64::NAN);
-    out.insert("averaging_share".into(), json!(1.0 - per("local") / per("nonlocal")));
+    let shares = (1.0 - per("local") / per("nonlocal_exact"), 1.0 - per("local") / per("nonlocal_blocks"));
+    out.insert("averaging_share_exact".into(), json!(shares.0));
+    out.insert("averaging_share_blocks".into(), json!(shares.1));
     Ok(Value::Object(out))
 }
 

@@ -107,6 +107,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         coupling: DEFAULT_COUPLING,
         damaged: DamagedContact::Contact,
         nonlocal_length: None,
+        nonlocal_block: None,
         residual_friction_angle: None,
     });
     let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty())
@@ -157,6 +158,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         strength_factor: 1.0,
         fracture,
         nonlocal_length: study.fracture.and_then(|f| f.nonlocal_length),
+        nonlocal_block: study.fracture.and_then(|f| f.nonlocal_block),
         fissures,
         joints,
         fissure_band,

@@ -10,6 +10,7 @@
 use super::Model;
 use super::compiled::{PairSet, RateSet};
 use super::constitutive::Constitutive;
+use super::nonlocal_blocks;
 use crate::physics::artificial_stress::ArtificialStress;
 use crate::physics::damping::{self, Damping};
 use crate::physics::eos::EquationOfState;
@@ -95,8 +96,10 @@ pub enum ParticleUpdate {
     Material(Constitutive),
     /// The fracture check judged on the stress averaged over the critical distance ℓ
     /// (m) instead of the particle's own (physics::nonlocal_strength, solver::nonlocal).
+    /// `block` > 1: averaged over s × s blocks of particles (coarse-grained).
     NonlocalStrength {
         length: f64,
+        block: usize,
     },
     /// Velocities are damped (physics::damping).
     Damping(Damping),
@@ -161,10 +164,12 @@ impl Effects {
             Some(ParticleUpdate::Eos(model.eos)),
             energy.then_some(ParticleUpdate::Energy),
             model.constitutive.name().map(|_| ParticleUpdate::Material(model.constitutive)),
-            model
-                .nonlocal_length
-                .filter(|_| model.constitutive == Constitutive::Brittle)
-                .map(|length| ParticleUpdate::NonlocalStrength { length }),
+            model.nonlocal_length.filter(|_| model.constitutive == Constitutive::Brittle).map(|length| {
+                ParticleUpdate::NonlocalStrength {
+                    length,
+                    block: nonlocal_blocks::block_size(model.nonlocal_block, length, model.dx),
+                }
+            }),
             (model.damping != Damping::None).then_some(ParticleUpdate::Damping(model.damping)),
         ];
         let pairs: Vec<PairTerm> = pairs.into_iter().flatten().collect();
@@ -184,7 +189,15 @@ impl Effects {
     /// The critical distance ℓ when the fracture check uses the nonlocal strength.
     pub fn nonlocal_length(&self) -> Option<f64> {
         self.updates.iter().find_map(|u| match u {
-            ParticleUpdate::NonlocalStrength { length } => Some(*length),
+            ParticleUpdate::NonlocalStrength { length, .. } => Some(*length),
+            _ => None,
+        })
+    }
+
+    /// The block size of the nonlocal average (1: exact), when there is one.
+    pub fn nonlocal_block(&self) -> Option<usize> {
+        self.updates.iter().find_map(|u| match u {
+            ParticleUpdate::NonlocalStrength { block, .. } => Some(*block),
             _ => None,
         })
     }
@@ -225,7 +238,8 @@ impl Effects {
                 ParticleUpdate::Eos(EquationOfState::MieGruneisen { .. }) => Some("eos_mie_gruneisen"),
                 ParticleUpdate::Energy => None, // named with its rate
                 ParticleUpdate::Material(c) => c.name(),
-                ParticleUpdate::NonlocalStrength { .. } => Some("nonlocal_strength"),
+                ParticleUpdate::NonlocalStrength { block: 1, .. } => Some("nonlocal_strength"),
+                ParticleUpdate::NonlocalStrength { .. } => Some("nonlocal_strength_blocks"),
                 ParticleUpdate::Damping(d) => damping::effect_name(*d),
             });
         }

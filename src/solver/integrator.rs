@@ -89,7 +89,8 @@ impl Solver {
         } else {
             cuts::pair_cuts(&nl, &model.particles, &near_fissures, &model.fissures)
         };
-        let nonlocal = NonlocalNeighbours::of(&model, effects.nonlocal_length(), skin);
+        let nonlocal =
+            NonlocalNeighbours::of(&model, effects.nonlocal_length(), effects.nonlocal_block().unwrap_or(1), skin);
         let hourglass = model.hourglass.map_or(Vec::new(), |h| h.reference_pairs(&model.particles, &model.kernel, &nl));
         if let Some(jc) = &mut model.joints {
             // The particles were just reordered: no earlier history applies.
@@ -125,7 +126,7 @@ impl Solver {
 
     /// Pairs in the nonlocal strength's averaging list (0 without one).
     pub fn averaging_pairs(&self) -> usize {
-        self.nonlocal.as_ref().map_or(0, |n| n.list.pairs())
+        self.nonlocal.as_ref().map_or(0, |n| n.pairs())
     }
 
     fn stable_dt(&self) -> f64 {

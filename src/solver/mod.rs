@@ -10,6 +10,7 @@ pub mod history;
 pub mod integrator;
 pub mod model;
 pub mod nonlocal;
+pub mod nonlocal_blocks;
 pub mod passes;
 pub mod relax;
 pub mod status;

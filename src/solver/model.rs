@@ -51,6 +51,8 @@ pub struct Model {
     /// Critical distance ℓ of the nonlocal strength (`physics::nonlocal_strength`);
     /// `None`: Eq. 8–9 on each particle's own stress.
     pub nonlocal_length: Option<f64>,
+    /// Block size of the coarse-grained average (`solver::nonlocal`); `None`: automatic.
+    pub nonlocal_block: Option<u32>,
     /// Pre-existing fissures: pairs whose reference positions lie on either side of one
     /// never interact (except by contact).
     pub fissures: Vec<Fissure>,

@@ -115,14 +115,52 @@ impl NeighbourList {
                 row
             })
             .collect();
-        let mut offsets = Vec::with_capacity(x.len() + 1);
+        NeighbourList { x_built: x.to_vec(), y_built: y.to_vec(), radius, skin, ..NeighbourList::from_rows(rows) }
+    }
+
+    /// A list with the given rows (row i: `rows[i]`), built once (no positions kept).
+    pub fn from_rows(rows: Vec<Vec<u32>>) -> NeighbourList {
+        let mut offsets = Vec::with_capacity(rows.len() + 1);
         offsets.push(0);
         let mut indices = Vec::with_capacity(rows.iter().map(Vec::len).sum());
         for row in rows {
             indices.extend_from_slice(&row);
             offsets.push(indices.len());
         }
-        NeighbourList { offsets, indices, radius, skin, x_built: x.to_vec(), y_built: y.to_vec(), builds: 1 }
+        NeighbourList { offsets, indices, radius: 0.0, skin: 0.0, x_built: Vec::new(), y_built: Vec::new(), builds: 1 }
+    }
+
+    /// For each query point q, the points (`x`, `y`) closer than `radius` to it, in
+    /// increasing index order (a query point is not excluded from its own row: the two
+    /// sets are different). Not a Verlet list: `update` does not apply.
+    pub fn between(qx: &[f64], qy: &[f64], x: &[f64], y: &[f64], radius: f64) -> NeighbourList {
+        let r2 = radius * radius;
+        let rows: Vec<Vec<u32>> = if x.is_empty() {
+            vec![Vec::new(); qx.len()]
+        } else {
+            let grid = CellGrid::new(x, y, radius);
+            (0..qx.len())
+                .into_par_iter()
+                .map(|i| {
+                    let (cx, cy) = grid.coords(qx[i], qy[i]);
+                    let mut row = Vec::new();
+                    for ny in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
+                        for nx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
+                            let c = ny * grid.nx + nx;
+                            for &j in &grid.items[grid.start[c]..grid.start[c + 1]] {
+                                let (dx, dy) = (qx[i] - x[j as usize], qy[i] - y[j as usize]);
+                                if dx * dx + dy * dy < r2 {
+                                    row.push(j);
+                                }
+                            }
+                        }
+                    }
+                    row.sort_unstable();
+                    row
+                })
+                .collect()
+        };
+        NeighbourList { radius, ..NeighbourList::from_rows(rows) }
     }
 
     /// Rebuilds when any particle has moved more than half the skin since the last build.

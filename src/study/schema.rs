@@ -365,6 +365,12 @@ pub struct Fracture {
     /// Absent: the paper's local criterion.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nonlocal_length: Option<f64>,
+    /// Block size s (in particle spacings) of the coarse-grained nonlocal average: the
+    /// stress of each s × s block of particles enters it as one sample at the block's
+    /// centroid (`solver::nonlocal`). 1: every particle its own sample (exact). Absent:
+    /// automatic, s = ⌊R/(6 dx)⌋ with R = 1.172 ℓ, i.e. exact up to ℓ ≈ 10 dx.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nonlocal_block: Option<u32>,
     /// Friction angle φ_r (degrees) of broken rock: its contacts (physics::joint_contact)
     /// or, under `residual`, its residual strength; default: the material's friction angle.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -220,4 +220,16 @@ pub(crate) fn check_fracture(c: &mut Checker, f: &Fracture, spacing: f64) {
         let lo = if spacing > 0.0 { B::Closed(2.0 * spacing) } else { B::Open(0.0) };
         c.range_note("fracture.nonlocal_length", l, lo, B::Closed(1.0e4), "ℓ", "m", &note);
     }
+    if let Some(s) = f.nonlocal_block {
+        let note = "particle spacings per block side; 1 is the exact average";
+        if c.range_note("fracture.nonlocal_block", s as f64, B::Closed(1.0), B::Closed(16.0), "s", "", note)
+            && f.nonlocal_length.is_none()
+        {
+            c.fail(
+                "fracture.nonlocal_block",
+                "fracture.nonlocal_block is given without fracture.nonlocal_length: there is no average to coarsen"
+                    .into(),
+            );
+        }
+    }
 }
