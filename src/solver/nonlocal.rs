@@ -143,8 +143,9 @@ fn hide(list: &mut NeighbourList, model: &Model, near_fissures: &[Vec<u32>]) {
     offsets.push(0);
     let mut kept = 0;
     for i in 0..list.offsets.len() - 1 {
-        for k in list.offsets[i]..list.offsets[i + 1] {
-            if !hidden[k] {
+        let (start, end) = (list.offsets[i], list.offsets[i + 1]);
+        for (k, &cut) in (start..end).zip(&hidden[start..end]) {
+            if !cut {
                 list.indices[kept] = list.indices[k];
                 kept += 1;
             }

@@ -73,3 +73,28 @@ fn a_nonlocal_length_below_two_spacings_is_refused() {
     let e = iksph::study::load_study(&root.join(PLATE), &sets).expect_err("refused").to_string();
     assert!(e.contains("fracture.nonlocal_length = 0.0015 is out of range: allowed 0.002 ≤ ℓ"), "{e}");
 }
+
+/// The coarse-grained average (`fracture.nonlocal_block`, `solver::nonlocal_blocks`)
+/// judges the cracked plate like the exact one: with ℓ = 6 mm (R = 7 dx) and 2 × 2
+/// blocks the first crack and the peak come within 3% of the exact average's (measured:
+/// the same first-crack row, peak +0.3%), the effect is listed under its own name,
+/// and a block size without a nonlocal length is refused.
+#[test]
+fn blocks_break_the_cracked_plate_like_the_exact_average() {
+    let run = |block: &str| run_study(PLATE, &["fracture.nonlocal_length=0.006", block]);
+    let (exact, blocks) = (run("fracture.nonlocal_block=1"), run("fracture.nonlocal_block=2"));
+    for name in ["stress_at_first_crack", "peak_stress"] {
+        let (e, b) = (figure(&exact, name), figure(&blocks, name));
+        assert!((b - e).abs() < 0.03 * e, "{name}: blocks {b:.4e} Pa, exact {e:.4e} Pa");
+    }
+    let names = |r: &iksph::run::RunResult| r.solver.effects.names(&r.solver.model);
+    assert!(names(&exact).contains(&"nonlocal_strength".into()));
+    assert!(names(&blocks).contains(&"nonlocal_strength_blocks".into()));
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sets = vec!["fracture.nonlocal_length=null".to_string(), "fracture.nonlocal_block=2".to_string()];
+    let e = iksph::study::load_study(&root.join(PLATE), &sets).expect_err("refused").to_string();
+    assert!(e.contains("fracture.nonlocal_block is given without fracture.nonlocal_length"), "{e}");
+    let sets = vec!["fracture.nonlocal_block=0".to_string()];
+    let e = iksph::study::load_study(&root.join(PLATE), &sets).expect_err("refused").to_string();
+    assert!(e.contains("fracture.nonlocal_block = 0 is out of range"), "{e}");
+}
