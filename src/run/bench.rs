@@ -192,13 +192,7 @@ pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
         let mut solver = Solver::new(scene.model);
         let setup = started.elapsed().as_secs_f64();
         solver.begin_relaxation();
-        let (pairs, builds) = (solver.pair_visits, solver.nl.builds);
-        let (started, cpu_before) = (Instant::now(), process_cpu_seconds());
-        for _ in 0..steps {
-            solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
-        }
-        let secs = started.elapsed().as_secs_f64();
-        let cpu = process_cpu_seconds().zip(cpu_before).map(|(b, a)| b - a);
+        let Timing { secs, cpu, pair_visits, builds } = timed(&mut solver, steps)?;
         let n = solver.model.particles.len();
         let averaging_pairs = solver.averaging_pairs();
         out.insert(
@@ -217,8 +211,8 @@ pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
                 "neighbour_pairs": solver.nl.pairs(),
                 "averaging_pairs": averaging_pairs,
                 "averaging_block": solver.effects.nonlocal_block(),
-                "neighbour_builds": solver.nl.builds - builds,
-                "pair_interactions_per_second": (solver.pair_visits - pairs) as f64 / secs,
+                "neighbour_builds": builds,
+                "pair_interactions_per_second": pair_visits as f64 / secs,
                 "active_effects": solver.effects.names(&solver.model),
             }),
         );
@@ -242,6 +236,11 @@ struct Timing {
 fn time_steps(solver: &mut Solver, steps: u64) -> anyhow::Result<Timing> {
     solver.end_relaxation();
     solver.advance().map_err(|d| anyhow::anyhow!(d.message))?;
+    timed(solver, steps)
+}
+
+/// `steps` steps from the solver's state as it is, timed.
+fn timed(solver: &mut Solver, steps: u64) -> anyhow::Result<Timing> {
     let (pairs, builds) = (solver.pair_visits, solver.nl.builds);
     let (started, cpu_before) = (Instant::now(), process_cpu_seconds());
     for _ in 0..steps {
