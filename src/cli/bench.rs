@@ -28,8 +28,7 @@ pub struct BenchArgs {
     /// Time the paper's rock slope (condition A2, replicate 0) at this spacing (m)
     /// instead of the plate: set-up and cost per step of its first gravity level, with
     /// the nonlocal strength (exact and over blocks) and with the local criterion, on
-    /// one thread and, with
-    /// `--threads` other than 1, on that many too. The paper's 140,824 particles on the
+    /// one thread and, with `--threads` other than 1, on that many too. The paper's 140,824 particles on the
     /// shipped section are a spacing of about 1.07 m; the shipped sweeps use 6 m.
     #[arg(long, value_name = "SPACING")]
     pub slope: Option<f64>,

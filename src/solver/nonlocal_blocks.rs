@@ -30,7 +30,6 @@ use std::collections::HashMap;
 
 #[derive(Clone)]
 pub struct Blocks {
-    pub size: usize,
     /// Block b's members (solid particles, increasing index): `members.of(b)`.
     members: NeighbourList,
     /// Each block's reference centroid (visibility is judged from it).
@@ -78,26 +77,22 @@ impl Blocks {
             }
             rows[b].push(i as u32);
         }
-        let members = NeighbourList::from_rows(rows);
-        let n = members.offsets.len() - 1;
-        let centroid = |x: &[f64], b: usize| {
-            members.of(b).iter().map(|&i| x[i as usize]).sum::<f64>() / members.of(b).len() as f64
-        };
-        let ref_x = (0..n).map(|b| centroid(&p.x_ref, b)).collect();
-        let ref_y = (0..n).map(|b| centroid(&p.y_ref, b)).collect();
         let reach = radius + 2.0 * skin + size as f64 * dx;
-        let mut blocks = Blocks { size, members, ref_x, ref_y, seen: NeighbourList::from_rows(Vec::new()), reach };
+        let mut blocks = Blocks {
+            members: NeighbourList::from_rows(rows),
+            ref_x: Vec::new(),
+            ref_y: Vec::new(),
+            seen: NeighbourList::from_rows(Vec::new()),
+            reach,
+        };
+        (blocks.ref_x, blocks.ref_y) = blocks.centroids(&p.x_ref, &p.y_ref);
         blocks.rebuild(p, fissures);
         blocks
     }
 
     /// The blocks each particle sees, at the current positions.
     pub fn rebuild(&mut self, p: &Particles, fissures: &[Fissure]) {
-        let n = self.members.offsets.len() - 1;
-        let centroid = |x: &[f64], b: usize| {
-            self.members.of(b).iter().map(|&i| x[i as usize]).sum::<f64>() / self.members.of(b).len() as f64
-        };
-        let (bx, by): (Vec<f64>, Vec<f64>) = (0..n).map(|b| (centroid(&p.x, b), centroid(&p.y, b))).unzip();
+        let (bx, by) = self.centroids(&p.x, &p.y);
         let within = NeighbourList::between(&p.x, &p.y, &bx, &by, self.reach);
         let rows: Vec<Vec<u32>> = (0..p.len())
             .into_par_iter()
@@ -124,8 +119,7 @@ impl Blocks {
     /// Each block's sample from the particles that take part (a block with none has
     /// volume 0 and no weight).
     pub fn samples(&self, p: &Particles, takes_part: impl Fn(usize) -> bool + Sync) -> Vec<Sample> {
-        let n = self.members.offsets.len() - 1;
-        (0..n)
+        (0..self.count())
             .into_par_iter()
             .map(|b| {
                 let (mut v, mut vx, mut vy, mut vs) = (0.0, 0.0, 0.0, [0.0; 4]);
@@ -149,6 +143,15 @@ impl Blocks {
                 }
             })
             .collect()
+    }
+
+    /// Every block's centroid of all its members at the positions (`x`, `y`).
+    fn centroids(&self, x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let mean = |v: &[f64], b: usize| {
+            let m = self.members.of(b);
+            m.iter().map(|&i| v[i as usize]).sum::<f64>() / m.len() as f64
+        };
+        (0..self.count()).map(|b| (mean(x, b), mean(y, b))).unzip()
     }
 
     pub fn count(&self) -> usize {

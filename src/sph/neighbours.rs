@@ -70,6 +70,29 @@ impl CellGrid {
         CellGrid { x0, y0, inv, nx, ny, start, items }
     }
 
+    /// The points (`x`, `y`) of the cells around (px, py) closer than √`r2` to it, in
+    /// increasing index order, `skip` left out.
+    fn near(&self, x: &[f64], y: &[f64], px: f64, py: f64, r2: f64, skip: Option<u32>) -> Vec<u32> {
+        let (cx, cy) = self.coords(px, py);
+        let mut row = Vec::with_capacity(32);
+        for ny in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
+            for nx in cx.saturating_sub(1)..=(cx + 1).min(self.nx - 1) {
+                let c = ny * self.nx + nx;
+                for &j in &self.items[self.start[c]..self.start[c + 1]] {
+                    if Some(j) == skip {
+                        continue;
+                    }
+                    let (dx, dy) = (px - x[j as usize], py - y[j as usize]);
+                    if dx * dx + dy * dy < r2 {
+                        row.push(j);
+                    }
+                }
+            }
+        }
+        row.sort_unstable();
+        row
+    }
+
     fn coords(&self, x: f64, y: f64) -> (usize, usize) {
         let cx = (((x - self.x0) * self.inv).max(0.0) as usize).min(self.nx - 1);
         let cy = (((y - self.y0) * self.inv).max(0.0) as usize).min(self.ny - 1);
@@ -90,31 +113,8 @@ impl NeighbourList {
         let radius = support + skin;
         let grid = CellGrid::new(x, y, radius);
         let r2 = radius * radius;
-        let rows: Vec<Vec<u32>> = (0..x.len())
-            .into_par_iter()
-            .map(|i| {
-                let (cx, cy) = grid.coords(x[i], y[i]);
-                let mut row = Vec::with_capacity(32);
-                for ny in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
-                    for nx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
-                        let c = ny * grid.nx + nx;
-                        for &j in &grid.items[grid.start[c]..grid.start[c + 1]] {
-                            let j_us = j as usize;
-                            if j_us == i {
-                                continue;
-                            }
-                            let dx = x[i] - x[j_us];
-                            let dy = y[i] - y[j_us];
-                            if dx * dx + dy * dy < r2 {
-                                row.push(j);
-                            }
-                        }
-                    }
-                }
-                row.sort_unstable();
-                row
-            })
-            .collect();
+        let rows: Vec<Vec<u32>> =
+            (0..x.len()).into_par_iter().map(|i| grid.near(x, y, x[i], y[i], r2, Some(i as u32))).collect();
         NeighbourList { x_built: x.to_vec(), y_built: y.to_vec(), radius, skin, ..NeighbourList::from_rows(rows) }
     }
 
@@ -139,26 +139,7 @@ impl NeighbourList {
             vec![Vec::new(); qx.len()]
         } else {
             let grid = CellGrid::new(x, y, radius);
-            (0..qx.len())
-                .into_par_iter()
-                .map(|i| {
-                    let (cx, cy) = grid.coords(qx[i], qy[i]);
-                    let mut row = Vec::new();
-                    for ny in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
-                        for nx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
-                            let c = ny * grid.nx + nx;
-                            for &j in &grid.items[grid.start[c]..grid.start[c + 1]] {
-                                let (dx, dy) = (qx[i] - x[j as usize], qy[i] - y[j as usize]);
-                                if dx * dx + dy * dy < r2 {
-                                    row.push(j);
-                                }
-                            }
-                        }
-                    }
-                    row.sort_unstable();
-                    row
-                })
-                .collect()
+            (0..qx.len()).into_par_iter().map(|i| grid.near(x, y, qx[i], qy[i], r2, None)).collect()
         };
         NeighbourList { radius, ..NeighbourList::from_rows(rows) }
     }
