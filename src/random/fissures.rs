@@ -1,7 +1,8 @@
 //! Random fissure generating method, RFGM (Sec. 2.5, Eq. 10–12).
 //!
 //! Generation ([`generate`]): N = round(Q·S) fissures over the generation region S
-//! (default: the body's bounding box), or `count` fissures. For each fissure, in this
+//! (default: the body's bounding box), or `count` fissures, then the `traces` placed
+//! by hand (not in the paper, which draws every fissure; its Fig. 14 shows two). For each fissure, in this
 //! fixed order: centre x, centre y (uniform over the region, one uniform each), length
 //! (its `Dist`, truncated to > 0 by rejection, see `dist.rs`), dip (its `Dist`, degrees
 //! from +x, counter-clockwise). With `generator: lcg` the uniforms come from MINSTD
@@ -74,6 +75,7 @@ pub fn generate(spec: &Fissures, bbox: [[f64; 2]; 2], seed: u64) -> Result<Vec<F
     let [ymin, ymax] = minmax(region[0][1], region[1][1]);
     let area = (xmax - xmin) * (ymax - ymin);
     let n = match (spec.density, spec.count) {
+        (None, None) if !spec.traces.is_empty() => 0,
         (Some(q), None) => {
             if !(q.is_finite() && q >= 0.0) {
                 return Err(format!("fissures: density {q} must be finite and ≥ 0"));
@@ -88,15 +90,29 @@ pub fn generate(spec: &Fissures, bbox: [[f64; 2]; 2], seed: u64) -> Result<Vec<F
             .ok()
             .filter(|&c| c <= MAX_FISSURES)
             .ok_or_else(|| format!("fissures: count {c} exceeds {MAX_FISSURES}"))?,
-        _ => return Err("fissures: give exactly one of `density` and `count`".into()),
+        _ => return Err("fissures: give exactly one of `density` and `count`, or `traces`".into()),
     };
-    check(&spec.length, "fissures.length")?;
-    check(&spec.dip, "fissures.dip")?;
-    let region = [[xmin, ymin], [xmax, ymax]];
-    match spec.generator {
-        FissureGenerator::Lcg => draw(spec, region, n, &mut Minstd::from_run_seed(seed)),
-        FissureGenerator::Chacha => draw(spec, region, n, &mut rng_for(seed, Stream::Fissures)),
+    let mut out = if n == 0 {
+        Vec::new()
+    } else {
+        let (Some(length), Some(dip)) = (&spec.length, &spec.dip) else {
+            return Err("fissures: random fissures need `length` and `dip`".into());
+        };
+        check(length, "fissures.length")?;
+        check(dip, "fissures.dip")?;
+        let region = [[xmin, ymin], [xmax, ymax]];
+        match spec.generator {
+            FissureGenerator::Lcg => draw(length, dip, region, n, &mut Minstd::from_run_seed(seed))?,
+            FissureGenerator::Chacha => draw(length, dip, region, n, &mut rng_for(seed, Stream::Fissures))?,
+        }
+    };
+    for (k, t) in spec.traces.iter().enumerate() {
+        if !(t.centre.iter().all(|v| v.is_finite()) && t.length.is_finite() && t.length > 0.0 && t.dip.is_finite()) {
+            return Err(format!("fissures.traces[{k}]: centre, length > 0 and dip must be finite numbers"));
+        }
+        out.push(Fissure::from_centre(t.centre[0], t.centre[1], t.length, t.dip));
     }
+    Ok(out)
 }
 
 fn minmax(a: f64, b: f64) -> [f64; 2] {
@@ -105,7 +121,8 @@ fn minmax(a: f64, b: f64) -> [f64; 2] {
 
 /// N fissures in the fixed draw order (cx, cy, length, dip).
 fn draw(
-    spec: &Fissures,
+    length: &Dist,
+    dip: &Dist,
     [[xmin, ymin], [xmax, ymax]]: [[f64; 2]; 2],
     n: usize,
     src: &mut impl UniformSource,
@@ -114,9 +131,9 @@ fn draw(
     for _ in 0..n {
         let cx = xmin + (xmax - xmin) * src.next_uniform();
         let cy = ymin + (ymax - ymin) * src.next_uniform();
-        let length = sample_positive(&spec.length, src).map_err(|e| format!("fissures.length: {e}"))?;
-        let dip = sample(&spec.dip, src);
-        out.push(Fissure::from_centre(cx, cy, length, dip));
+        let fl = sample_positive(length, src).map_err(|e| format!("fissures.length: {e}"))?;
+        let theta = sample(dip, src);
+        out.push(Fissure::from_centre(cx, cy, fl, theta));
     }
     Ok(out)
 }
@@ -270,10 +287,17 @@ pub struct Fissures {
     /// Number of fissures N; exclusive with `density`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub count: Option<u64>,
-    /// Fissure length fl (m).
-    pub length: Dist,
-    /// Dip θ (degrees from horizontal, counter-clockwise).
-    pub dip: Dist,
+    /// Fissure length fl (m) of the random fissures; required with `count` or `density`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<Dist>,
+    /// Dip θ (degrees from horizontal, counter-clockwise) of the random fissures;
+    /// required with `count` or `density`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dip: Option<Dist>,
+    /// Fissures placed by hand, after the random ones (the paper's Fig. 14: two flaws
+    /// at a chosen overlap). Without `count` or `density` these are all the fissures.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub traces: Vec<Trace>,
     /// Generation region [[x0, y0], [x1, y1]]; default: the body's bounding box.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub region: Option<[[f64; 2]; 2]>,
@@ -288,6 +312,16 @@ pub struct Fissures {
     /// What the particles on a fissure's trace are (`FissureBand`).
     #[serde(default)]
     pub band: FissureBand,
+}
+
+/// One fissure placed by hand: its centre [x, y] (m), length (m) and dip (degrees from
+/// +x, counter-clockwise), the quantities Eq. 12 turns into end points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Trace {
+    pub centre: [f64; 2],
+    pub length: f64,
+    pub dip: f64,
 }
 
 /// What the band of particles within 1.1·dx of a fissure's trace is (RFGM step 3).

@@ -8,8 +8,9 @@ fn spec(count: u64, length: Dist, dip: Dist, generator: FissureGenerator) -> Fis
     Fissures {
         density: None,
         count: Some(count),
-        length,
-        dip,
+        length: Some(length),
+        dip: Some(dip),
+        traces: Vec::new(),
         region: None,
         generator,
         friction_angle: 30.0,
@@ -241,4 +242,23 @@ fn a_fissure_across_the_body_separates_intact_pairs() {
         }
     }
     assert!(across > 0, "intact pairs within 2h across the band exist");
+}
+
+/// Traces placed by hand come after the random fissures, with end points by Eq. 12, and
+/// do not change the random draws (a study that adds one keeps its other fissures).
+#[test]
+fn traces_follow_the_random_fissures_unchanged() {
+    let mut s = spec(3, Dist::Constant(10.0), normal(45.0, 5.0), FissureGenerator::Chacha);
+    let random = generate(&s, BBOX, 7).unwrap();
+    s.traces = vec![Trace { centre: [100.0, 50.0], length: 4.0, dip: 30.0 }];
+    let all = generate(&s, BBOX, 7).unwrap();
+    assert_eq!(all.len(), 4);
+    assert_eq!(&all[..3], &random[..]);
+    let t = all[3];
+    assert!((t.x0 - (100.0 - 2.0 * 30f64.to_radians().cos())).abs() < 1e-12);
+    assert!((t.y1 - (50.0 + 2.0 * 30f64.to_radians().sin())).abs() < 1e-12);
+    assert_eq!((t.length, t.dip), (4.0, 30.0));
+    // Traces alone: no random fissure, and no length or dip needed.
+    let only = Fissures { count: None, length: None, dip: None, ..s };
+    assert_eq!(generate(&only, BBOX, 7).unwrap(), vec![t]);
 }

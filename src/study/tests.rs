@@ -151,7 +151,7 @@ fn set_overrides_values() {
     let l = load(BASE, &["fissures={count: 5, length: 2, dip: 30}", "fissures.length={normal: {mean: 0.2, sd: 0.02}}"])
         .unwrap();
     let f = l.study.fissures.unwrap();
-    assert_eq!(f.length, Dist::Random(RandomDist::Normal { mean: 0.2, sd: 0.02 }));
+    assert_eq!(f.length, Some(Dist::Random(RandomDist::Normal { mean: 0.2, sd: 0.02 })));
     // The last override wins.
     let l = load(BASE, &["gravity=1", "gravity=2"]).unwrap();
     assert_eq!(l.study.gravity, 2.0);
@@ -175,7 +175,12 @@ fn set_errors_name_the_override() {
         "studies/t.yaml: --set material.density: material.density: invalid type: string \"heavy\", expected a number"
     );
     let e = error(BASE, &["fissures.count=5"]);
-    assert_eq!(e, "studies/t.yaml: --set fissures.count: fissures.length is required");
+    assert_eq!(
+        e,
+        "studies/t.yaml: --set fissures.count: fissures.length is required for random fissures (fissures.count or \
+         density)\nstudies/t.yaml: --set fissures.count: fissures.dip is required for random fissures \
+         (fissures.count or density)"
+    );
     let e = error(BASE, &["material.density.x=1"]);
     assert_eq!(
         e,
@@ -265,6 +270,26 @@ fn sections_are_range_checked() {
         (
             "fissures:\n  count: 2\n  length: 1\n  dip: {uniform: {min: 50, max: 10}}\n",
             "studies/t.yaml:17: fissures.dip.uniform.max = 10 must be greater than fissures.dip.uniform.min = 50",
+        ),
+        (
+            "fissures:\n  traces:\n    - {centre: [1, 2], length: 0.5, dip: 30}\n    - {centre: [1, 2], length: 0, dip: 30}\n",
+            "studies/t.yaml:17: fissures.traces[1].length = 0 is out of range: allowed fl > 0 m",
+        ),
+        (
+            "fissures:\n  traces: [{centre: [1, 2], length: 1, dip: 200}]\n",
+            "studies/t.yaml:15: fissures.traces[0].dip = 200 is out of range: allowed -90 ≤ θ ≤ 180°",
+        ),
+        (
+            "fissures:\n  traces: [{centre: [1, 2], length: 1, dip: 20}]\n  length: 3\n",
+            "studies/t.yaml:16: fissures.length describes random fissures, and there are none: give fissures.count or density, or remove it",
+        ),
+        (
+            "fissures: {friction_angle: 30}\n",
+            "studies/t.yaml:14: fissures needs random fissures (exactly one of density, in fissures per m², and count) or fissures placed by hand (traces), or both",
+        ),
+        (
+            "fissures:\n  traces: [{centre: [1, 2], length: 1, angle: 20}]\n",
+            "studies/t.yaml:15: unknown key fissures.traces[0].angle",
         ),
         (
             "heterogeneity: {weibull_m: 0, properties: [cohesion], mean_is: scale}\n",

@@ -174,22 +174,55 @@ pub(crate) fn check_random(c: &mut Checker, path: &str, r: &RandomDist, positive
 }
 
 pub(crate) fn check_fissures(c: &mut Checker, f: &Fissures) {
-    match (f.density, f.count) {
+    let random = match (f.density, f.count) {
         (Some(_), Some(_)) => {
-            c.fail("fissures.count", "fissures.density and fissures.count are exclusive: give exactly one".into())
+            c.fail("fissures.count", "fissures.density and fissures.count are exclusive: give exactly one".into());
+            true
         }
-        (None, None) => c.fail("fissures", "fissures needs exactly one of density (fissures per m²) and count".into()),
+        (None, None) if f.traces.is_empty() => {
+            c.fail(
+                "fissures",
+                "fissures needs random fissures (exactly one of density, in fissures per m², and count) \
+                 or fissures placed by hand (traces), or both"
+                    .into(),
+            );
+            false
+        }
+        (None, None) => false,
         (Some(q), None) => {
             c.range("fissures.density", q, B::Open(0.0), B::Free, "Q", "1/m²");
+            true
         }
         (None, Some(n)) => {
             c.at_least("fissures.count", n, 1);
+            true
         }
-    }
+    };
     c.range("fissures.friction_angle", f.friction_angle, B::Closed(0.0), B::Open(90.0), "φ_j", "°");
     c.range("fissures.cohesion", f.cohesion, B::Closed(0.0), B::Free, "c_j", "Pa");
-    check_dist(c, "fissures.length", &f.length, true, None);
-    check_dist(c, "fissures.dip", &f.dip, false, Some((-90.0, 180.0)));
+    for (key, dist, positive, bounds) in
+        [("fissures.length", &f.length, true, None), ("fissures.dip", &f.dip, false, Some((-90.0, 180.0)))]
+    {
+        match (dist, random) {
+            (Some(d), true) => check_dist(c, key, d, positive, bounds),
+            (None, true) => c.fail(key, format!("{key} is required for random fissures (fissures.count or density)")),
+            (Some(_), false) => c.fail(
+                key,
+                format!(
+                    "{key} describes random fissures, and there are none: give fissures.count or density, or remove it"
+                ),
+            ),
+            (None, false) => {}
+        }
+    }
+    for (k, t) in f.traces.iter().enumerate() {
+        let at = |key: &str| format!("fissures.traces[{k}].{key}");
+        for (axis, v) in ["x", "y"].iter().zip(t.centre) {
+            c.range(&at("centre"), v, B::Free, B::Free, &format!("centre {axis}"), "m");
+        }
+        c.range(&at("length"), t.length, B::Open(0.0), B::Free, "fl", "m");
+        c.range(&at("dip"), t.dip, B::Closed(-90.0), B::Closed(180.0), "θ", "°");
+    }
     if let Some([[x0, y0], [x1, y1]]) = f.region
         && (x0 >= x1 || y0 >= y1)
     {

@@ -9,6 +9,7 @@ mod common;
 
 mod cli_errors;
 mod crack_tip;
+mod double_flaw;
 mod elastic;
 mod fracture;
 mod fracture_coupling;
