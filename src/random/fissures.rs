@@ -2,8 +2,9 @@
 //!
 //! Generation ([`generate`]): N = round(Q·S) fissures over the generation region S
 //! (default: the body's bounding box), or `count` fissures, then the `traces` placed
-//! by hand (not in the paper, which draws every fissure; its Fig. 14 shows two). For each fissure, in this
-//! fixed order: centre x, centre y (uniform over the region, one uniform each), length
+//! by hand (not in the paper, which draws every fissure; its Fig. 14 shows two). For
+//! each random fissure, in this fixed order: centre x, centre y (uniform over the
+//! region, one uniform each), length
 //! (its `Dist`, truncated to > 0 by rejection, see `dist.rs`), dip (its `Dist`, degrees
 //! from +x, counter-clockwise). With `generator: lcg` the uniforms come from MINSTD
 //! (Eq. 10, seeded by the run seed) and normals from Box–Muller (Eq. 11 corrected);

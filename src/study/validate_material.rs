@@ -216,10 +216,8 @@ pub(crate) fn check_fissures(c: &mut Checker, f: &Fissures) {
         }
     }
     for (k, t) in f.traces.iter().enumerate() {
+        // A centre anywhere is allowed (`generate` refuses a non-finite one).
         let at = |key: &str| format!("fissures.traces[{k}].{key}");
-        for (axis, v) in ["x", "y"].iter().zip(t.centre) {
-            c.range(&at("centre"), v, B::Free, B::Free, &format!("centre {axis}"), "m");
-        }
         c.range(&at("length"), t.length, B::Open(0.0), B::Free, "fl", "m");
         c.range(&at("dip"), t.dip, B::Closed(-90.0), B::Closed(180.0), "θ", "°");
     }
