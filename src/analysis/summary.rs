@@ -39,7 +39,11 @@ pub fn wilson(k: u64, n: u64, z: f64) -> Option<(f64, f64)> {
     let z2 = z * z;
     let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
     let half = z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
-    Some(((centre - half).max(0.0), (centre + half).min(1.0)))
+    // At k = 0 (k = n) the bound is exactly 0 (1); the formula leaves rounding there
+    // (2.8e-17 for 0 of 7), which a table would print.
+    let low = if k == 0.0 { 0.0 } else { (centre - half).max(0.0) };
+    let high = if k == n { 1.0 } else { (centre + half).min(1.0) };
+    Some((low, high))
 }
 
 /// Reads a Parquet file with polars.
@@ -161,4 +165,20 @@ fn order(df: DataFrame, by: &[String]) -> Result<DataFrame> {
     ];
     let cols: Vec<&str> = by.iter().map(String::as_str).chain(rest).collect();
     Ok(df.select(cols)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_bounds_are_exact_at_none_and_all() {
+        for n in 1..=40 {
+            assert_eq!(wilson(0, n, Z95).unwrap().0, 0.0, "0 of {n}");
+            assert_eq!(wilson(n, n, Z95).unwrap().1, 1.0, "{n} of {n}");
+        }
+        // 0 of 7: the upper bound z²/(n + z²) (Wilson at p̂ = 0).
+        let z2 = Z95 * Z95;
+        assert!((wilson(0, 7, Z95).unwrap().1 - z2 / (7.0 + z2)).abs() < 1e-15);
+    }
 }
