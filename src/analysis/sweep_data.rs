@@ -19,6 +19,12 @@ pub struct RunPoint {
     pub sf: Option<f64>,
     pub sf_high: Option<f64>,
     pub cracks_total: Option<f64>,
+    pub cracks_tensile: Option<f64>,
+    pub cracks_shear: Option<f64>,
+    /// Where the run sits among its case's draws, (design sample, replicate): runs of
+    /// two cases with the same place share their seed (common random numbers).
+    /// `None` when the table has no `replicate` column.
+    pub draw: Option<(Option<i64>, u64)>,
 }
 
 impl RunPoint {
@@ -126,6 +132,15 @@ impl SweepRuns {
             Ok(f64_column(df, name)?.unwrap_or_else(|| vec![None; df.height()]))
         };
         let (sf, sf_high, cracks) = (col("sf")?, col("sf_high")?, col("cracks_total")?);
+        let (tensile, shear) = (col("cracks_tensile")?, col("cracks_shear")?);
+        let replicate = match df.column("replicate") {
+            Ok(_) => Some(u("replicate")?),
+            Err(_) => None,
+        };
+        let sample: Vec<Option<i64>> = match df.column("sample") {
+            Ok(c) => c.cast(&DataType::Int64)?.i64()?.iter().collect(),
+            Err(_) => vec![None; df.height()],
+        };
         let mut order: Vec<usize> = (0..df.height()).collect();
         order.sort_by_key(|&i| run_index[i]);
         let runs: Vec<RunPoint> = order
@@ -137,6 +152,9 @@ impl SweepRuns {
                 sf: sf[i],
                 sf_high: sf_high[i],
                 cracks_total: cracks[i],
+                cracks_tensile: tensile[i],
+                cracks_shear: shear[i],
+                draw: replicate.as_ref().map(|r| (sample[i], r[i])),
             })
             .collect();
         let keys: Vec<&String> = keys.iter().filter(|k| df.column(k.as_str()).is_ok()).collect();

@@ -59,6 +59,15 @@ pub struct SummarizeArgs {
     /// first of these with values).
     #[arg(long, requires = "accuracy", value_name = "COLUMN")]
     pub quantity: Option<String>,
+    /// Each case against a baseline case, replicate by replicate (common random
+    /// numbers: replicate r of every case has the same seed): the mean paired
+    /// difference of the SF and the crack counts with its 95% t interval, and how many
+    /// pairs fell, tied and rose. Prints this table instead of the summary.
+    #[arg(long, conflicts_with = "accuracy")]
+    pub paired: bool,
+    /// With --paired: the case_id to compare against (default: the first case).
+    #[arg(long, requires = "paired", value_name = "CASE_ID")]
+    pub baseline: Option<u64>,
 }
 
 /// The runs table of `path`, merging a folder that has parts but no runs.parquet,
@@ -228,6 +237,32 @@ fn accuracy(
     Ok(ExitCode::SUCCESS)
 }
 
+/// `--paired`: every case against the baseline, pair by pair.
+fn paired(
+    args: &SummarizeArgs,
+    runs: &polars::prelude::DataFrame,
+    meta: &[(String, String)],
+    case_keys: &[String],
+    sampled: &[String],
+) -> anyhow::Result<ExitCode> {
+    let data = SweepRuns::from_frame(runs, case_keys, sampled)?;
+    let baseline = args.baseline.or(data.cases.first().map(|c| c.case_id)).unwrap_or(0);
+    let rows = crate::analysis::paired::paired(&data, baseline).map_err(anyhow::Error::msg)?;
+    let table = crate::analysis::paired::to_table(&rows)?;
+    let mut meta = meta.to_vec();
+    meta.retain(|(k, _)| !k.starts_with("iksph.summary."));
+    meta.push(("iksph.summary.paired_baseline".into(), baseline.to_string()));
+    emit(&table, args.format, args.output.as_deref(), &meta)?;
+    if let Some(base) = data.cases.iter().find(|c| c.case_id == baseline) {
+        eprintln!(
+            "each case minus case {baseline} ({}), pair by pair (same sample and replicate, both `ok`); \
+             ci: 95% t interval of the mean difference; relative: to the baseline's mean over the pairs",
+            base.label()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `cracks_by_factor.png` from the histories table beside the runs table: the picture,
 /// or a note saying why there is none.
 fn crack_history(file: &Path, dir: &Path, data: &SweepRuns, source: &str) -> anyhow::Result<Result<PathBuf, String>> {
@@ -258,6 +293,9 @@ pub fn summarize(args: SummarizeArgs) -> anyhow::Result<ExitCode> {
     }
     if args.accuracy {
         return accuracy(&args, &runs, &meta, &case_keys, &file);
+    }
+    if args.paired {
+        return paired(&args, &runs, &meta, &case_keys, &sampled);
     }
     let by = match args.by.is_empty() {
         true => std::iter::once("case_id".to_string()).chain(case_keys.iter().cloned()).collect(),

@@ -198,3 +198,36 @@ fn summarize_accuracy_gives_errors_orders_and_a_picture() {
     let o = iksph(&["summarize", s(&path), "--accuracy"]);
     assert!(text(&o).contains("name the setting with --by COLUMN"), "{}", text(&o));
 }
+
+/// `summarize --paired` through the CLI: case 1's SF is case 0's minus 0.1, 0.2, 0.3
+/// in replicates 0–2 (replicate order shuffled in the table), so the paired mean is
+/// −0.2 with the interval ±t(0.975, 2)·0.1/√3 = ±0.2484, although the replicates span
+/// 0.5–3.5; against case 1 the sign turns; a baseline that is not a case is refused.
+#[test]
+fn summarize_paired_compares_cases_replicate_by_replicate() {
+    use ColumnData::*;
+    let dir = scratch("runner/paired");
+    let path = dir.join("runs.parquet");
+    let t = Table::from_columns([
+        ("run_index", U64(vec![0, 1, 2, 3, 4, 5])),
+        ("case_id", U64(vec![0, 0, 0, 1, 1, 1])),
+        ("replicate", U64(vec![0, 1, 2, 2, 0, 1])),
+        ("status", Str(vec!["ok".to_string(); 6])),
+        ("sf", OptF64([0.5, 2.0, 3.5, 3.2, 0.4, 1.8].map(Some).to_vec())),
+    ])
+    .unwrap();
+    write_parquet(&path, &t, &[]).unwrap();
+    let o = ok(&["summarize", s(&path), "--paired", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 1, "{v}");
+    let f = |k: &str| v[0][k].as_f64().unwrap_or_else(|| panic!("{k}: {}", v[0]));
+    assert_eq!((f("case_id"), f("pairs"), f("lower"), f("unpaired")), (1.0, 3.0, 3.0, 0.0));
+    assert!((f("difference") + 0.2).abs() < 1e-12);
+    assert!((f("ci_high") + 0.2 - 0.2484).abs() < 1e-4 && (-0.2 - f("ci_low") - 0.2484).abs() < 1e-4);
+    let o = ok(&["summarize", s(&path), "--paired", "--baseline", "1", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v[0]["difference"].as_f64().unwrap() - 0.2).abs() < 1e-12, "{v}");
+    let o = iksph(&["summarize", s(&path), "--paired", "--baseline", "5"]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("--baseline 5 is not a case of this sweep (cases: 0, 1)"), "{}", text(&o));
+}
