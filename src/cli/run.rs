@@ -58,7 +58,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::from(2));
     };
     if !args.quiet {
-        for note in resolution_notes(&specs) {
+        for note in resolution_notes(&specs).into_iter().chain(hourglass_notes(&specs)) {
             eprintln!("{note}");
         }
     }
@@ -134,6 +134,30 @@ pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
              costs\"); scene.spacing ≤ {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
             slope.spacing,
             height / RECOMMENDED_PER_HEIGHT
+        ));
+    }
+    notes
+}
+
+/// A note for every distinct hourglass coefficient > 0 of the runs whose material
+/// yields (`mohr_coulomb`, `brittle`): the hourglass springs (`physics::hourglass`) are
+/// elastic at E and never yield, so they carry load past the yield surface and raise the
+/// collapse load (README, "What accuracy costs").
+pub fn hourglass_notes(specs: &[RunSpec]) -> Vec<String> {
+    use crate::study::schema::MaterialModel;
+    let mut seen: Vec<f64> = Vec::new();
+    let mut notes = Vec::new();
+    for spec in specs {
+        let alpha = spec.study.numerics.hourglass;
+        if alpha <= 0.0 || spec.study.material.model == MaterialModel::Elastic || seen.contains(&alpha) {
+            continue;
+        }
+        seen.push(alpha);
+        notes.push(format!(
+            "note: numerics.hourglass = {alpha} with a material that yields: the hourglass springs stay \
+             elastic past the yield surface and strengthen the body; they raised the vertical cut's \
+             safety factor at 20 per height by 5% / 10% / 19% at hourglass = 0.05 / 0.2 / 1.25 (README, \
+             \"What accuracy costs\"); 0 switches them off"
         ));
     }
     notes
@@ -217,7 +241,12 @@ mod tests {
     use super::*;
 
     fn specs(sets: &[&str]) -> Vec<RunSpec> {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/validation/vertical_cut.yaml");
+        specs_of("vertical_cut", sets)
+    }
+
+    fn specs_of(validation_study: &str, sets: &[&str]) -> Vec<RunSpec> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("studies/validation/{validation_study}.yaml"));
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
         study::expand(&study::load_study(&path, &sets).unwrap()).unwrap()
     }
@@ -230,5 +259,19 @@ mod tests {
         assert_eq!(notes.len(), 1, "{notes:?}");
         assert!(notes[0].contains("10 particles per slope height") && notes[0].contains("≤ 0.500 m"), "{}", notes[0]);
         assert!(resolution_notes(&specs(&[])).is_empty());
+    }
+
+    /// Hourglass control on a yielding material earns a note; off, or on an elastic
+    /// material (the plate it was tuned for), none.
+    #[test]
+    fn hourglass_on_a_yielding_material_gets_a_note() {
+        let notes = hourglass_notes(&specs(&["numerics.hourglass=0.2"]));
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert!(notes[0].contains("numerics.hourglass = 0.2") && notes[0].contains("19%"), "{}", notes[0]);
+        assert!(hourglass_notes(&specs(&[])).is_empty());
+        // The plate: elastic, shipped with hourglass = 1.25.
+        let plate = specs_of("oscillating_plate", &[]);
+        assert!(plate[0].study.numerics.hourglass > 0.0);
+        assert!(hourglass_notes(&plate).is_empty());
     }
 }
