@@ -270,8 +270,13 @@ pub fn search_observed(
     // times faster than the adaptive damping, which overdamps its slow modes.
     solver.model.material_limits = false;
     let level_damping = std::mem::replace(&mut solver.model.damping, analysis.geostatic_damping);
+    let level_tolerance = solver.model.equilibrium_tolerance;
+    if let Some(tol) = analysis.geostatic_tolerance {
+        solver.model.equilibrium_tolerance = tol;
+    }
     let (_, _, diverged) = level(solver, analysis.start, &criterion, &tracker);
     solver.model.damping = level_damping;
+    solver.model.equilibrium_tolerance = level_tolerance;
     solver.model.material_limits = true;
     if !solver.model.monitors.is_empty() {
         criterion.elastic = Some((solver.monitor_displacement(0), solver.model.gravity_factor));

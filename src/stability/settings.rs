@@ -41,6 +41,12 @@ pub struct Analysis {
     /// factor").
     #[serde(default = "default_geostatic_damping")]
     pub geostatic_damping: Damping,
+    /// Equilibrium tolerance of the elastic geostatic relaxation; absent: the levels'
+    /// `numerics.equilibrium_tolerance`. Lets a study tighten the levels (near the SF the
+    /// default 1e-4 stops levels that still creep) without the elastic step's slow tail
+    /// (README, "What accuracy costs").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geostatic_tolerance: Option<f64>,
     /// Replaced by `collapse_displacement` (a fraction of the slope height, not of dx);
     /// accepted only to name the replacement in the error.
     #[serde(default, skip_serializing_if = "Option::is_none")]

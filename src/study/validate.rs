@@ -129,6 +129,9 @@ fn check_analysis(c: &mut Checker, a: &Analysis, s: &Study) {
         "creep",
         "slope heights",
     );
+    if let Some(tol) = a.geostatic_tolerance {
+        c.range("analysis.geostatic_tolerance", tol, B::Open(0.0), B::Open(1.0), "tol", "");
+    }
     if let Damping::Viscous { coefficient } = a.geostatic_damping {
         c.range("analysis.geostatic_damping.viscous.coefficient", coefficient, B::Closed(0.0), B::Free, "c", "1/s");
     }

@@ -253,3 +253,35 @@ fn a_failed_brittle_slope_draws_its_failure_sequence() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(png(&plastic.join("levels.png")) && !plastic.join("failure_sequence.png").exists());
 }
+
+/// `analysis.geostatic_tolerance` sets the elastic geostatic step's tolerance alone: with
+/// it at the default 1e-4 and the levels at 1e-5, the geostatic step is the default
+/// run's to the step while the first level runs longer; without it the geostatic step
+/// takes the levels' 1e-5. Out of range it is refused by name.
+#[test]
+fn geostatic_tolerance_applies_to_the_geostatic_step_only() {
+    let one_level = [COARSE, "analysis.start=2.0", "analysis.max_factor=2.001"];
+    let with = |extra: &[&str]| {
+        let sets: Vec<&str> = one_level.iter().chain(extra).copied().collect();
+        let r = run_study(CUT, &sets);
+        let s = r.stability.expect("a stability analysis");
+        (s.geostatic_steps, s.levels[0].steps)
+    };
+    let (geo, level) = with(&[]);
+    let (geo_split, level_split) = with(&["numerics.equilibrium_tolerance=1e-5", "analysis.geostatic_tolerance=1e-4"]);
+    let (geo_tight, _) = with(&["numerics.equilibrium_tolerance=1e-5"]);
+    assert_eq!(geo_split, geo, "the geostatic step kept its own tolerance");
+    assert!(level_split > level, "levels at 1e-5 ran {level_split} steps against {level} at 1e-4");
+    assert!(geo_tight > geo, "the geostatic step at 1e-5 ran {geo_tight} steps against {geo} at 1e-4");
+
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_iksph"))
+        .args(["run", CUT, "--quiet", "--out"])
+        .arg(std::env::temp_dir().join(format!("iksph-geostatic-tol-{}", std::process::id())))
+        .args(["--set", "analysis.geostatic_tolerance=0"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("analysis.geostatic_tolerance") && err.contains("out of range"), "{err}");
+}
