@@ -150,7 +150,9 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         cfl: study.numerics.cfl,
         xsph: study.numerics.xsph,
         kernel_correction: study.numerics.kernel_correction,
-        hourglass: (study.numerics.hourglass > 0.0).then_some(HourglassControl { alpha: study.numerics.hourglass }),
+        hourglass: (study.numerics.hourglass > 0.0 || study.numerics.hourglass_viscosity > 0.0).then_some(
+            HourglassControl { alpha: study.numerics.hourglass, viscosity: study.numerics.hourglass_viscosity },
+        ),
         equilibrium_tolerance: study.numerics.equilibrium_tolerance,
         monitors,
         constitutive,

@@ -49,7 +49,7 @@ pub enum Prepared {
     ArtificialStress(ArtificialStress),
     /// The correction matrices C = M⁻ᵀ (physics::kernel_correction).
     CorrectionMatrix,
-    /// The hourglass control's deformation gradients F (physics::hourglass).
+    /// The hourglass control's deformation gradients F and rates Ḟ (physics::hourglass).
     DeformationGradient,
 }
 
@@ -103,6 +103,11 @@ pub enum ParticleUpdate {
     },
     /// Velocities are damped (physics::damping).
     Damping(Damping),
+    /// The viscous hourglass control (physics::hourglass, β = `viscosity`): a pair
+    /// dashpot summed after pass B in its own loop and applied in the kick like the
+    /// damping, not counted in the unbalanced force (`Solver::unbalanced_force_ratio`),
+    /// so a mechanism creeping against it is not taken for equilibrium.
+    HourglassDashpot(HourglassControl),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -157,7 +162,7 @@ impl Effects {
             model.joints.as_ref().map(|_| PairTerm::JointContact(model.viscosity)),
             model.artificial_stress.map(PairTerm::ArtificialStress),
             model.viscosity.map(PairTerm::Viscosity),
-            model.hourglass.map(PairTerm::Hourglass),
+            model.hourglass.filter(|h| h.alpha > 0.0).map(PairTerm::Hourglass),
         ];
         let body = [(!model.external.is_empty()).then_some(BodyForce::External), Some(BodyForce::Gravity)];
         let updates = [
@@ -171,6 +176,7 @@ impl Effects {
                 }
             }),
             (model.damping != Damping::None).then_some(ParticleUpdate::Damping(model.damping)),
+            model.hourglass.filter(|h| h.viscosity > 0.0).map(ParticleUpdate::HourglassDashpot),
         ];
         let pairs: Vec<PairTerm> = pairs.into_iter().flatten().collect();
         Effects {
@@ -200,6 +206,11 @@ impl Effects {
             ParticleUpdate::NonlocalStrength { block, .. } => Some(*block),
             _ => None,
         })
+    }
+
+    /// Whether the viscous hourglass control's dashpot acts.
+    pub fn hourglass_dashpot(&self) -> bool {
+        self.updates.iter().any(|u| matches!(u, ParticleUpdate::HourglassDashpot(_)))
     }
 
     /// Whether the internal energy is integrated.
@@ -241,6 +252,7 @@ impl Effects {
                 ParticleUpdate::NonlocalStrength { block: 1, .. } => Some("nonlocal_strength"),
                 ParticleUpdate::NonlocalStrength { .. } => Some("nonlocal_strength_blocks"),
                 ParticleUpdate::Damping(d) => damping::effect_name(*d),
+                ParticleUpdate::HourglassDashpot(_) => Some("hourglass_viscosity"),
             });
         }
         if let Some(f) = &model.fracture {
@@ -309,5 +321,27 @@ mod tests {
             assert!(!names.contains(&gone.to_string()), "{gone} in {names:?}");
         }
         assert!(names.contains(&"kernel_gradient_correction".to_string()));
+        assert!(!off.hourglass_dashpot() && !names.iter().any(|n| n.starts_with("hourglass")));
+    }
+
+    /// The hourglass spring is a pair term of pass B, the dashpot a damping after it
+    /// (left out of the unbalanced force); each is listed and named only when its
+    /// coefficient is > 0, and both need the deformation gradients.
+    #[test]
+    fn hourglass_spring_and_dashpot_are_separate_effects() {
+        use crate::physics::hourglass::HourglassControl;
+        let study = crate::run::bench::plate_study(400);
+        let mut model = crate::scene::build(&study, 1).unwrap().model;
+        for (alpha, viscosity) in [(1.25, 0.0), (0.0, 0.5), (1.25, 0.5)] {
+            model.hourglass = Some(HourglassControl { alpha, viscosity });
+            let fx = Effects::of(&model);
+            let names = fx.names(&model);
+            let spring = fx.pairs.iter().any(|t| matches!(t, PairTerm::Hourglass(_)));
+            assert_eq!(spring, alpha > 0.0);
+            assert_eq!(names.contains(&"hourglass_control".to_string()), alpha > 0.0, "{names:?}");
+            assert_eq!(fx.hourglass_dashpot(), viscosity > 0.0);
+            assert_eq!(names.contains(&"hourglass_viscosity".to_string()), viscosity > 0.0, "{names:?}");
+            assert!(fx.prepared.contains(&Prepared::DeformationGradient));
+        }
     }
 }

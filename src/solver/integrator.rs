@@ -33,7 +33,7 @@ pub struct Solver {
     any_cut: bool,
     /// The hourglass control's reference coefficient of every stored pair (empty
     /// without it), rebuilt with the neighbour list.
-    hourglass: Vec<f64>,
+    hourglass: Vec<crate::physics::hourglass::PairCoefficients>,
     near_fissures: Vec<Vec<u32>>,
     /// The nonlocal strength's averaging neighbours (only when asked for).
     nonlocal: Option<NonlocalNeighbours>,
@@ -42,9 +42,12 @@ pub struct Solver {
     pub dt: f64,
     /// Net acceleration (internal + gravity) of each particle at the current state.
     pub acc: Vec<[f64; 2]>,
+    /// The viscous hourglass control's acceleration (empty without it): a damping,
+    /// applied in the kick and left out of `acc` and so of the unbalanced force.
+    dashpot: Vec<[f64; 2]>,
     rates: Vec<Rate>,
-    /// Pass B's per-particle inputs at the current positions and stresses (they do not
-    /// depend on velocities), kept for `wall_force`.
+    /// Pass B's per-particle inputs at the current positions and stresses (and, for the
+    /// hourglass dashpot, velocities), kept for `wall_force`.
     inputs: PairInputs,
     sound_speed: Vec<f64>,
     damper: Damper,
@@ -111,6 +114,7 @@ impl Solver {
             step: 0,
             dt: 0.0,
             acc: vec![[0.0; 2]; n],
+            dashpot: Vec::new(),
             rates: vec![Rate::default(); n],
             inputs: PairInputs::default(),
             sound_speed,
@@ -155,6 +159,12 @@ impl Solver {
         let mut acc = std::mem::take(&mut self.acc);
         self.pass().accelerations(&self.inputs, &self.sound_speed, &mut acc);
         self.acc = acc;
+        if self.effects.hourglass_dashpot() {
+            let mut dashpot = std::mem::take(&mut self.dashpot);
+            dashpot.resize(self.acc.len(), [0.0; 2]);
+            self.pass().hourglass_dashpot(&self.inputs, &mut dashpot);
+            self.dashpot = dashpot;
+        }
         self.pair_visits += self.nl.pairs() as u64;
     }
 
@@ -383,12 +393,17 @@ impl Solver {
     fn kick(&mut self, half: f64) {
         let c = self.damper.coefficient;
         let p = &mut self.model.particles;
-        let acc = &self.acc;
+        let (acc, dashpot) = (&self.acc, &self.dashpot);
         (p.vx.par_iter_mut(), p.vy.par_iter_mut(), p.kind.par_iter()).into_par_iter().enumerate().for_each(
             |(i, (vx, vy, kind))| {
                 if *kind == Kind::Solid {
-                    *vx = damping::damped_kick(*vx, acc[i][0], half, c);
-                    *vy = damping::damped_kick(*vy, acc[i][1], half, c);
+                    let [ax, ay] = if dashpot.is_empty() {
+                        acc[i]
+                    } else {
+                        [acc[i][0] + dashpot[i][0], acc[i][1] + dashpot[i][1]]
+                    };
+                    *vx = damping::damped_kick(*vx, ax, half, c);
+                    *vy = damping::damped_kick(*vy, ay, half, c);
                 }
             },
         );

@@ -23,7 +23,7 @@ pub struct Pass<'a> {
     pub cuts: &'a [bool],
     /// The hourglass control's reference coefficients parallel to `nl.indices`
     /// (`HourglassControl::reference_pairs`; empty without it).
-    pub hourglass: &'a [f64],
+    pub hourglass: &'a [crate::physics::hourglass::PairCoefficients],
     /// The current time step.
     pub dt: f64,
     /// Every pair is `Full`: no fracture model, or no particle broken and no pair cut
@@ -135,9 +135,10 @@ impl Pass<'_> {
         inputs
     }
 
-    /// F_i over the intact pairs to solid and fixed-wall neighbours (physics::hourglass);
-    /// identity for walls. The support is that of the reference separation.
-    fn deformation_gradient(&self, i: usize) -> crate::physics::stress_rate::VelocityGradient {
+    /// F_i and Ḟ_i over the intact pairs to solid and fixed-wall neighbours
+    /// (physics::hourglass); identity and 0 for walls. The support is that of the
+    /// reference separation.
+    fn deformation_gradient(&self, i: usize) -> hourglass::Gradients {
         let p = &self.model.particles;
         if p.kind[i] != Kind::Solid {
             return hourglass::IDENTITY;
@@ -177,6 +178,31 @@ impl Pass<'_> {
         let (p, kernel, slip, joints, fissures) =
             (&m.particles, m.kernel, &m.slip_velocity[..], m.joints.as_ref(), &m.fissures[..]);
         ForceContext { p, kernel, need_w, inputs, sound_speed, slip, cuts, hourglass, dt, joints, fissures }
+    }
+
+    /// The viscous hourglass control's acceleration of every solid particle from its
+    /// intact pairs to solid neighbours (physics::hourglass; zero elsewhere), in list
+    /// order: apart from pass B, because it is a damping (`ParticleUpdate::HourglassDashpot`).
+    pub fn hourglass_dashpot(&self, inputs: &PairInputs, out: &mut [[f64; 2]]) {
+        let p = &self.model.particles;
+        let support = self.model.kernel.support();
+        for_each_particle(out, |i, acc| {
+            *acc = [0.0; 2];
+            if p.kind[i] != Kind::Solid {
+                return;
+            }
+            for k in self.nl.offsets[i]..self.nl.offsets[i + 1] {
+                let j = self.nl.indices[k] as usize;
+                let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
+                if p.kind[j] != Kind::Solid || r2 >= support * support || self.mode(k, i, j) != PairMode::Full {
+                    continue;
+                }
+                let dashpot = hourglass::PairCoefficients { spring: 0.0, ..self.hourglass[k] };
+                let a = hourglass::HourglassControl::pair_acceleration(p, &inputs.deformation, dashpot, i, j);
+                acc[0] += a[0];
+                acc[1] += a[1];
+            }
+        });
     }
 
     /// Total force (per unit thickness) that the wall particles selected by `select`

@@ -3,7 +3,8 @@
 use super::*;
 use crate::physics::hourglass::HourglassControl;
 
-/// Pass B's inputs and accelerations with the model's own terms.
+/// Pass B's inputs and accelerations with the model's own terms, the hourglass dashpot
+/// (a separate loop) added as the kick adds it.
 fn forces(model: &Model, nl: &NeighbourList, sound: &[f64]) -> (PairInputs, Vec<[f64; 2]>) {
     let fx = Effects::of(model);
     let hourglass = model.hourglass.map_or(Vec::new(), |h| h.reference_pairs(&model.particles, &model.kernel, nl));
@@ -11,6 +12,14 @@ fn forces(model: &Model, nl: &NeighbourList, sound: &[f64]) -> (PairInputs, Vec<
     let inputs = pass.pair_inputs();
     let mut acc = vec![[0.0; 2]; model.particles.len()];
     pass.accelerations(&inputs, sound, &mut acc);
+    if fx.hourglass_dashpot() {
+        let mut dashpot = vec![[0.0; 2]; acc.len()];
+        pass.hourglass_dashpot(&inputs, &mut dashpot);
+        for (a, d) in acc.iter_mut().zip(&dashpot) {
+            a[0] += d[0];
+            a[1] += d[1];
+        }
+    }
     (inputs, acc)
 }
 
@@ -106,14 +115,21 @@ fn corrected_scheme_balances_stress_power() {
     assert!((kinetic + stress).abs() < 1e-10 * scale, "Σ m a·v = {kinetic}, Σ V σ:L̃ = {stress} (of {scale})");
 }
 
-/// The hourglass control in the assembled pass B: over a body without walls (the
-/// jittered plate, x ≠ X) Σ m_i a_i = 0 to round-off, and for a linear deformation
-/// x = A·X + c of the whole body it changes no acceleration.
+/// The hourglass control in the assembled pass B, spring and dashpot each: over a body
+/// without walls (the jittered plate with random velocities, x ≠ X) Σ m_i a_i = 0 to
+/// round-off, and for a linear deformation x = A·X + c moving with a linear velocity
+/// field v = B·X + b it changes no acceleration.
 #[test]
 fn hourglass_conserves_momentum_and_vanishes_for_linear_fields() {
+    for control in [HourglassControl { alpha: 5.0, viscosity: 0.0 }, HourglassControl { alpha: 0.0, viscosity: 0.8 }] {
+        hourglass_invariants(control);
+    }
+}
+
+fn hourglass_invariants(control: HourglassControl) {
     let (mut model, _) = corrected_plate();
     model.kernel_correction = false;
-    model.hourglass = Some(HourglassControl { alpha: 5.0 });
+    model.hourglass = Some(control);
     let p = &mut model.particles;
     for i in 0..p.len() {
         p.kind[i] = Kind::Solid;
@@ -138,9 +154,10 @@ fn hourglass_conserves_momentum_and_vanishes_for_linear_fields() {
         fy += p.mass[i] * acc[i][1];
         scale += p.mass[i] * (hx.abs() + hy.abs());
     }
-    assert!(scale > 0.0, "the hourglass force acts on the jittered cloud");
-    assert!(fx.abs() < 1e-12 * scale && fy.abs() < 1e-12 * scale, "Σ m a = ({fx}, {fy}) of {scale}");
-    // Linear: stretch, shear and a rotation of the reference positions.
+    assert!(scale > 0.0, "{control:?} acts on the jittered cloud");
+    assert!(fx.abs() < 1e-12 * scale && fy.abs() < 1e-12 * scale, "{control:?}: Σ m a = ({fx}, {fy}) of {scale}");
+    // Linear: stretch, shear and a rotation of the reference positions, and a linear
+    // velocity field.
     let (c, s) = (0.2f64.cos(), 0.2f64.sin());
     let mut lin = model.clone();
     let q = &mut lin.particles;
@@ -148,13 +165,15 @@ fn hourglass_conserves_momentum_and_vanishes_for_linear_fields() {
         let (u, v) = (1.03 * q.x_ref[i] + 0.05 * q.y_ref[i], -0.02 * q.x_ref[i] + 0.98 * q.y_ref[i]);
         q.x[i] = c * u - s * v + 0.01;
         q.y[i] = s * u + c * v;
+        q.vx[i] = 0.4 * q.x_ref[i] - 0.3 * q.y_ref[i] + 0.1;
+        q.vy[i] = 0.2 * q.x_ref[i] + 0.5 * q.y_ref[i] - 0.05;
     }
     let acc = solve(&lin);
     lin.hourglass = None;
     let acc_off = solve(&lin);
     for i in 0..acc.len() {
         let d = (acc[i][0] - acc_off[i][0]).abs() + (acc[i][1] - acc_off[i][1]).abs();
-        assert!(d < 1e-9 * scale / p.mass[i], "particle {i}: hourglass acceleration {d}");
+        assert!(d < 1e-9 * scale / p.mass[i], "{control:?}, particle {i}: hourglass acceleration {d}");
     }
 }
 

@@ -4,7 +4,7 @@
 
 use super::effects::{PairTerm, RateTerm};
 use crate::physics::fracture::{self, PairMode};
-use crate::physics::hourglass::HourglassControl;
+use crate::physics::hourglass::{Gradients, HourglassControl, PairCoefficients};
 use crate::physics::joint_contact::JointContact;
 use crate::physics::kernel_correction::CorrectedSums;
 use crate::physics::stress_rate::{self, VelocityGradient};
@@ -93,8 +93,8 @@ pub struct PairInputs {
     pub art: Vec<[f64; 3]>,
     /// The kernel-correction matrices C.
     pub correction: Vec<VelocityGradient>,
-    /// The hourglass control's deformation gradients F.
-    pub deformation: Vec<VelocityGradient>,
+    /// The hourglass control's deformation gradients F and their rates Ḟ.
+    pub deformation: Vec<Gradients>,
 }
 
 /// What every pair of pass B sees besides the pair itself.
@@ -110,7 +110,7 @@ pub struct ForceContext<'a> {
     /// Fissure cut flags parallel to the neighbour list (empty without fissures).
     pub cuts: &'a [bool],
     /// The hourglass control's reference coefficients parallel to the neighbour list.
-    pub hourglass: &'a [f64],
+    pub hourglass: &'a [PairCoefficients],
     /// The current time step (0 before the first).
     pub dt: f64,
     /// The joint contact with its shear history (`None` when off) and the fissures whose
@@ -193,7 +193,8 @@ impl PairTerm {
                 momentum::corrected_stress_acceleration(p.mass[j], (si, ci), (sj, cj), q.gx, q.gy)
             }
             (PairTerm::Hourglass(_), PairMode::Full) if p.kind[j] == Kind::Solid => {
-                HourglassControl::pair_acceleration(p, &c.inputs.deformation, c.hourglass[q.k], i, j)
+                let spring = PairCoefficients { dashpot: 0.0, ..c.hourglass[q.k] };
+                HourglassControl::pair_acceleration(p, &c.inputs.deformation, spring, i, j)
             }
             (PairTerm::JointContact(v), PairMode::Contact) if c.joint_pair(q) => {
                 let Some(jc) = c.joints else { return };

@@ -289,6 +289,11 @@ pub struct Numerics {
     /// gradients do not predict (zero-energy modes of particle integration). 0 (the
     /// default) switches it off.
     pub hourglass: f64,
+    /// The viscous hourglass control's coefficient β (physics::hourglass): a pair
+    /// dashpot against the part of the relative velocity that the particles' velocity
+    /// gradients do not predict; zero at rest, so it carries no load. 0 (the default)
+    /// switches it off.
+    pub hourglass_viscosity: f64,
     pub damping: Damping,
     /// Equilibrium when the unbalanced-force ratio falls below this.
     pub equilibrium_tolerance: f64,
@@ -305,6 +310,7 @@ impl Default for Numerics {
             xsph: 0.5,
             kernel_correction: false,
             hourglass: 0.0,
+            hourglass_viscosity: 0.0,
             damping: Damping::Adaptive,
             equilibrium_tolerance: 1e-4,
         }

@@ -83,6 +83,7 @@ fn check_numerics(c: &mut Checker, n: &Numerics) {
     c.range("numerics.artificial_stress", n.artificial_stress, B::Closed(0.0), B::Closed(1.0), "ε", "");
     c.range("numerics.xsph", n.xsph, B::Closed(0.0), B::Closed(1.0), "ε_XSPH", "");
     c.range("numerics.hourglass", n.hourglass, B::Closed(0.0), B::Closed(1000.0), "α_HG", "");
+    c.range("numerics.hourglass_viscosity", n.hourglass_viscosity, B::Closed(0.0), B::Closed(1.0), "β_HG", "");
     c.range("numerics.artificial_stress_exponent", n.artificial_stress_exponent, B::Open(0.0), B::Free, "n", "");
     if let Damping::Viscous { coefficient } = n.damping {
         c.range("numerics.damping.viscous.coefficient", coefficient, B::Closed(0.0), B::Free, "c", "1/s");
