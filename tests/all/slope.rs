@@ -285,3 +285,25 @@ fn geostatic_tolerance_applies_to_the_geostatic_step_only() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("analysis.geostatic_tolerance") && err.contains("out of range"), "{err}");
 }
+
+/// The viscous hourglass control carries no load where the spring does: at 10 per height
+/// the vertical cut's SF with `numerics.hourglass_viscosity: 0.1` is the plain cut's (the
+/// same bracket; 2.219 on 2026-12-21, in 2.4x the steps: the dashpot is left out of the
+/// unbalanced force, so a level waits until the modes it damps have settled), while the
+/// spring α = 0.2 raises it by more than 5% (2.484). Each is named in the run's effects
+/// only when on.
+#[test]
+fn hourglass_dashpot_leaves_the_safety_factor_where_the_spring_raises_it() {
+    let sf = |r: &RunResult| r.stability.as_ref().unwrap().sf.unwrap();
+    let names = |r: &RunResult| r.solver.effects.names(&r.solver.model);
+    let plain = coarse_cut();
+    let dashpot = run_study(CUT, &[COARSE, "numerics.hourglass_viscosity=0.1"]);
+    let spring = run_study(CUT, &[COARSE, "numerics.hourglass=0.2"]);
+    assert_eq!(dashpot.status(), "ok", "{}", dashpot.outcome.message());
+    assert_eq!(sf(&dashpot), sf(plain), "SF with the dashpot {} against {} without", sf(&dashpot), sf(plain));
+    assert!(sf(&spring) > 1.05 * sf(plain), "SF with the spring {} against {} without", sf(&spring), sf(plain));
+    assert!(names(&dashpot).contains(&"hourglass_viscosity".to_string()));
+    assert!(!names(&dashpot).contains(&"hourglass_control".to_string()));
+    assert!(names(&spring).contains(&"hourglass_control".to_string()));
+    assert!(!names(plain).iter().any(|n| n.starts_with("hourglass")));
+}
