@@ -117,8 +117,9 @@ fn corrected_scheme_balances_stress_power() {
 
 /// The hourglass control in the assembled pass B, spring and dashpot each: over a body
 /// without walls (the jittered plate with random velocities, x ≠ X) Σ m_i a_i = 0 to
-/// round-off, and for a linear deformation x = A·X + c moving with a linear velocity
-/// field v = B·X + b it changes no acceleration.
+/// round-off, the dashpot's power on the random velocities is negative, and for a
+/// linear deformation x = A·X + c moving with a linear velocity field v = B·X + b
+/// neither changes any acceleration.
 #[test]
 fn hourglass_conserves_momentum_and_vanishes_for_linear_fields() {
     for control in [HourglassControl { alpha: 5.0, viscosity: 0.0 }, HourglassControl { alpha: 0.0, viscosity: 0.8 }] {
@@ -156,6 +157,12 @@ fn hourglass_invariants(control: HourglassControl) {
     }
     assert!(scale > 0.0, "{control:?} acts on the jittered cloud");
     assert!(fx.abs() < 1e-12 * scale && fy.abs() < 1e-12 * scale, "{control:?}: Σ m a = ({fx}, {fy}) of {scale}");
+    let power: f64 = (0..p.len())
+        .map(|i| p.mass[i] * ((acc[i][0] - acc_off[i][0]) * p.vx[i] + (acc[i][1] - acc_off[i][1]) * p.vy[i]))
+        .sum();
+    // The dashpot dissipates: its power on random velocities is negative (and a sizeable
+    // share of its scale, −0.27 on 2026-12-21).
+    assert!(control.viscosity == 0.0 || power < -0.05 * scale, "{control:?}: dashpot power {power} of {scale}");
     // Linear: stretch, shear and a rotation of the reference positions, and a linear
     // velocity field.
     let (c, s) = (0.2f64.cos(), 0.2f64.sin());
