@@ -130,8 +130,9 @@ pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
         notes.push(format!(
             "note: scene.spacing = {} m gives {per_height:.0} particles per slope height (H = {height} m); \
              the safety factor still moves with the spacing there: the vertical cut's is +22% / +15% / \
-             +9% / +0.6% off its reference at 5 / 10 / 20 / 40 per height (README, \"What accuracy \
-             costs\"); scene.spacing ≤ {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
+             +9% off its reference at 5 / 10 / 20 per height, and it falls on with refinement (−1% at 40, \
+             −6% to −9% at 80: it does not converge; README, \"What accuracy costs\"); scene.spacing ≤ \
+             {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
             slope.spacing,
             height / RECOMMENDED_PER_HEIGHT
         ));
