@@ -168,14 +168,15 @@ fn prediction_error(gi: &VelocityGradient, gj: &VelocityGradient, big: [f64; 2],
     ex * n.0 + ey * n.1
 }
 
-/// Accumulates F_i = A·M⁻¹ and Ḟ_i = B·M⁻¹: `add` one neighbour with the current
-/// x_i − x_j and v_i − v_j, the reference X_i − X_j, the reference kernel gradient
-/// ∇₀W_ij and volume V_j.
-#[derive(Debug, Clone, Copy, Default)]
+/// Accumulates F_i = A·M⁻¹ and, when asked for (the dashpot), Ḟ_i = B·M⁻¹: `add` one
+/// neighbour with the current x_i − x_j and v_i − v_j, the reference X_i − X_j, the
+/// reference kernel gradient ∇₀W_ij and volume V_j.
+#[derive(Debug, Clone, Copy)]
 pub struct DeformationGradient {
     a: VelocityGradient,
     b: VelocityGradient,
     m: VelocityGradient,
+    with_rate: bool,
 }
 
 /// One neighbour's differences (i minus j) for `DeformationGradient::add`.
@@ -187,17 +188,26 @@ pub struct Differences {
 }
 
 impl DeformationGradient {
+    /// Empty sums; `with_rate`: also Ḟ (else `finish` gives Ḟ = 0).
+    pub fn new(with_rate: bool) -> DeformationGradient {
+        let zero = VelocityGradient::default();
+        DeformationGradient { a: zero, b: zero, m: zero, with_rate }
+    }
+
     #[inline]
     pub fn add(&mut self, volume_j: f64, d: Differences, g0: [f64; 2]) {
         self.a.add(volume_j, d.x[0], d.x[1], g0[0], g0[1]);
-        self.b.add(volume_j, d.v[0], d.v[1], g0[0], g0[1]);
+        if self.with_rate {
+            self.b.add(volume_j, d.v[0], d.v[1], g0[0], g0[1]);
+        }
         self.m.add(volume_j, d.big_x[0], d.big_x[1], g0[0], g0[1]);
     }
 
     /// F and Ḟ (A and B themselves where M is near singular, as
     /// `VelocityGradient::corrected`).
     pub fn finish(&self) -> Gradients {
-        Gradients { f: self.a.corrected(&self.m), rate: self.b.corrected(&self.m) }
+        let rate = if self.with_rate { self.b.corrected(&self.m) } else { self.b };
+        Gradients { f: self.a.corrected(&self.m), rate }
     }
 
     /// Adds neighbour j of particle i (an intact pair to a solid or fixed-wall
@@ -293,7 +303,7 @@ mod tests {
         };
         let g: Vec<Gradients> = (0..n)
             .map(|i| {
-                let mut d = DeformationGradient::default();
+                let mut d = DeformationGradient::new(true);
                 for j in (0..n).filter(|&j| near(i, j)) {
                     let bx = [big_x[i][0] - big_x[j][0], big_x[i][1] - big_x[j][1]];
                     let gf = k.grad_factor((bx[0] * bx[0] + bx[1] * bx[1]).sqrt());

@@ -143,7 +143,7 @@ impl Pass<'_> {
         if p.kind[i] != Kind::Solid {
             return hourglass::IDENTITY;
         }
-        let mut d = DeformationGradient::default();
+        let mut d = DeformationGradient::new(self.effects.hourglass_dashpot());
         for k in self.nl.offsets[i]..self.nl.offsets[i + 1] {
             let j = self.nl.indices[k] as usize;
             if walls::integrates_stress(p, j) && self.mode(k, i, j) == PairMode::Full {

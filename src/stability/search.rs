@@ -271,9 +271,7 @@ pub fn search_observed(
     solver.model.material_limits = false;
     let level_damping = std::mem::replace(&mut solver.model.damping, analysis.geostatic_damping);
     let level_tolerance = solver.model.equilibrium_tolerance;
-    if let Some(tol) = analysis.geostatic_tolerance {
-        solver.model.equilibrium_tolerance = tol;
-    }
+    solver.model.equilibrium_tolerance = analysis.geostatic_tolerance.unwrap_or(level_tolerance);
     let (_, _, diverged) = level(solver, analysis.start, &criterion, &tracker);
     solver.model.damping = level_damping;
     solver.model.equilibrium_tolerance = level_tolerance;
