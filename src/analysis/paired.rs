@@ -21,7 +21,7 @@ use crate::solver::RunStatus;
 use std::collections::BTreeMap;
 
 /// The quantities compared, as the runs table names them.
-pub const QUANTITIES: [&str; 4] = ["sf", "cracks_total", "cracks_tensile", "cracks_shear"];
+pub const QUANTITIES: [&str; 5] = ["sf", "cracks_total", "cracks_tensile", "cracks_shear", "crack_depth_median"];
 
 /// One case's paired difference from the baseline in one quantity.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,6 +59,7 @@ fn value(run: &RunPoint, quantity: &str) -> Option<f64> {
         "cracks_total" => run.cracks_total,
         "cracks_tensile" => run.cracks_tensile,
         "cracks_shear" => run.cracks_shear,
+        "crack_depth_median" => run.crack_depth,
         _ => None,
     }
 }

@@ -21,6 +21,8 @@ pub struct RunPoint {
     pub cracks_total: Option<f64>,
     pub cracks_tensile: Option<f64>,
     pub cracks_shear: Option<f64>,
+    /// How deep the cracks reach below a slope's free surface (m; `crack_depth_median`).
+    pub crack_depth: Option<f64>,
     /// Where the run sits among its case's draws, (design sample, replicate): runs of
     /// two cases with the same place share their seed (common random numbers).
     /// `None` when the table has no `replicate` column.
@@ -132,7 +134,7 @@ impl SweepRuns {
             Ok(f64_column(df, name)?.unwrap_or_else(|| vec![None; df.height()]))
         };
         let (sf, sf_high, cracks) = (col("sf")?, col("sf_high")?, col("cracks_total")?);
-        let (tensile, shear) = (col("cracks_tensile")?, col("cracks_shear")?);
+        let (tensile, shear, depth) = (col("cracks_tensile")?, col("cracks_shear")?, col("crack_depth_median")?);
         let replicate = match df.column("replicate") {
             Ok(_) => Some(u("replicate")?),
             Err(_) => None,
@@ -154,6 +156,7 @@ impl SweepRuns {
                 cracks_total: cracks[i],
                 cracks_tensile: tensile[i],
                 cracks_shear: shear[i],
+                crack_depth: depth[i],
                 draw: replicate.as_ref().map(|r| (sample[i], r[i])),
             })
             .collect();

@@ -179,9 +179,22 @@ pub fn oscillation_period(t: &[f64], y: &[f64]) -> Option<f64> {
     (crossings.len() >= 3).then(|| 2.0 * (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64)
 }
 
-/// Stability figures: the factor and, for slopes, the stability number N = F·γH/c.
-pub fn stability(r: &crate::stability::StabilityResult, study: &Study, body: &Body, f: &mut Map<String, Value>) {
+/// Stability figures: the factor and, for slopes, the stability number N = F·γH/c and
+/// how deep the cracks of the reported state reach ([`crack_depths`]).
+pub fn stability(
+    r: &crate::stability::StabilityResult,
+    study: &Study,
+    solver: &Solver,
+    body: &Body,
+    f: &mut Map<String, Value>,
+) {
     f.insert("levels".into(), json!(r.levels.len()));
+    if let Scene::Slope(s) = &study.scene
+        && let Some((median, p90)) = crack_depths(s, &solver.model.particles)
+    {
+        f.insert("crack_depth_median".into(), json!(median));
+        f.insert("crack_depth_p90".into(), json!(p90));
+    }
     f.insert("level_steps_total".into(), json!(r.levels.iter().map(|l| l.steps).sum::<u64>()));
     if let (Some(sf), Scene::Slope(s), Some(c)) = (r.sf, &study.scene, study.material.cohesion) {
         let h = s.height.unwrap_or(body.height());
@@ -195,8 +208,83 @@ pub fn stability(r: &crate::stability::StabilityResult, study: &Study, body: &Bo
     }
 }
 
+/// How deep a slope's failure reaches: the median and the 90th percentile of the
+/// distance from the free surface (`slope::free_surface`: face, crest, ground in front
+/// of the toe) of the particles cracked in tension or shear, at their reference
+/// positions, in the state the search reports (the first failed level's end). The
+/// paper's appendix figures show this by eye (shallow face failures for short
+/// fissures, deeper ones for long); as numbers, the runs of a sweep compare pairwise.
+/// `None` without cracks.
+pub fn crack_depths(s: &crate::study::schema::SlopeScene, p: &crate::sph::Particles) -> Option<(f64, f64)> {
+    use crate::sph::State;
+    let surface = crate::scene::slope::free_surface(s);
+    let mut depth: Vec<f64> = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Solid && matches!(p.state[i], State::Tensile | State::Shear))
+        .map(|i| crate::scene::slope::distance_to(&surface, p.x_ref[i], p.y_ref[i]))
+        .collect();
+    depth.sort_by(f64::total_cmp);
+    (!depth.is_empty()).then(|| (quantile(&depth, 0.5), quantile(&depth, 0.9)))
+}
+
+/// The q-quantile of sorted values, interpolated linearly between order statistics
+/// (position q·(n − 1), as numpy's and polars' default).
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let pos = q * (sorted.len() - 1) as f64;
+    let (k, frac) = (pos.floor() as usize, pos.fract());
+    match sorted.get(k + 1) {
+        Some(next) => sorted[k] + frac * (next - sorted[k]),
+        None => sorted[k],
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let v = [1.0, 2.0, 4.0, 8.0, 16.0];
+        assert_eq!(super::quantile(&v, 0.5), 4.0);
+        // Position 0.9 · 4 = 3.6: 8 + 0.6 · (16 − 8).
+        assert!((super::quantile(&v, 0.9) - 12.8).abs() < 1e-12);
+        assert_eq!(super::quantile(&[3.0], 0.9), 3.0);
+        assert_eq!(super::quantile(&[1.0, 3.0], 0.5), 2.0);
+    }
+
+    /// A 45° slope whose particles 1–2 m in from the face (and no others) are cracked,
+    /// half in tension and half in shear: the depths are those of a band 1–2 m deep,
+    /// not distances to the base or the walls, and fissure or intact particles and the
+    /// walls do not count.
+    #[test]
+    fn crack_depths_measure_from_the_free_surface() {
+        use crate::scene::{material::Elastic, slope};
+        use crate::sph::{Kind, State};
+        let s = crate::study::schema::SlopeScene {
+            spacing: 0.1,
+            smoothing_ratio: 1.3,
+            height: Some(10.0),
+            angle: Some(45.0),
+            crest: Some(15.0),
+            toe: Some(10.0),
+            base: Some(5.0),
+            polygon: None,
+        };
+        let mut p = slope::build(&s, &Elastic::new(2000.0, 1e8, 0.3), 1.3).particles;
+        assert!(super::crack_depths(&s, &p).is_none(), "no cracks, no depth");
+        let surface = slope::free_surface(&s);
+        for i in 0..p.len() {
+            let d = slope::distance_to(&surface, p.x_ref[i], p.y_ref[i]);
+            // Along the face only (x from 12 to 18), away from the toe and crest corners.
+            let on_face = (12.0..18.0).contains(&p.x_ref[i]) && p.y_ref[i] > 5.0;
+            p.state[i] = match (p.kind[i], on_face && (1.0..2.0).contains(&d)) {
+                (Kind::Solid, true) => [State::Tensile, State::Shear][i % 2],
+                (Kind::Solid, false) if i % 7 == 0 => State::Fissure,
+                _ => State::Intact,
+            };
+        }
+        let (median, p90) = super::crack_depths(&s, &p).expect("cracks");
+        assert!((median - 1.5).abs() < 0.05, "median {median}");
+        assert!((p90 - 1.9).abs() < 0.05, "p90 {p90}");
+    }
+
     #[test]
     fn period_of_a_sampled_sine() {
         let t: Vec<f64> = (0..2000).map(|k| k as f64 * 1e-3).collect();

@@ -222,7 +222,7 @@ pub fn execute_observed(study: &Study, seed: u64, watch: Watch, observers: Obser
     };
     let mut figures = figures::compute(study, &solver, &history, &body);
     if let Some(r) = &stab {
-        figures::stability(r, study, &body, &mut figures);
+        figures::stability(r, study, &solver, &body, &mut figures);
     }
     Ok(RunResult {
         outcome,

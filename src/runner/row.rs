@@ -185,6 +185,8 @@ pub fn record(
     let figure = |k: &str| summary.get("figures").and_then(|f| f.get(k)).and_then(Value::as_f64);
     row.add("period", ColumnData::OptF64(vec![figure("period")]))?;
     row.add("peak_stress", ColumnData::OptF64(vec![figure("peak_stress")]))?;
+    row.add("crack_depth_median", ColumnData::OptF64(vec![figure("crack_depth_median")]))?;
+    row.add("crack_depth_p90", ColumnData::OptF64(vec![figure("crack_depth_p90")]))?;
     row.add("fissure_count", ColumnData::OptI64(vec![fissures.map(|f| f.0)]))?;
     row.add("fissure_length_mean", ColumnData::OptF64(vec![fissures.and_then(|f| f.1)]))?;
     row.add("fissure_dip_mean", ColumnData::OptF64(vec![fissures.and_then(|f| f.2)]))?;

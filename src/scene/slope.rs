@@ -78,10 +78,7 @@ pub fn build(s: &SlopeScene, material: &Elastic, support: f64) -> Geometry {
     };
     // The slope faces left: the left side is walled only up to the toe flat (a face
     // starting at the base corner is free), the right side over its full height.
-    let h_left = match (s.polygon.is_some(), s.base) {
-        (false, Some(base)) => y0 + base,
-        _ => toe_height(&poly, x0, y0, y1),
-    };
+    let h_left = left_wall_height(s, &poly, x0, y0, y1);
     let h_right = height_at(x1 - 0.5 * dx);
     fill_rect(&mut p, Some(WallKind::Fixed), (x0 - t, x1 + t), (y0 - t, y0), dx, material, |_, _| true);
     if h_left > y0 {
@@ -111,6 +108,49 @@ pub fn build(s: &SlopeScene, material: &Elastic, support: f64) -> Geometry {
         monitors: vec![MonitorPoint { name: "crest".into(), particle: crest_particle }],
         body_length: (x1 - x0).max(y1 - y0),
     }
+}
+
+/// How high the left side wall reaches: to the toe flat of a parametric section, else
+/// [`toe_height`].
+fn left_wall_height(s: &SlopeScene, poly: &[[f64; 2]], x0: f64, y0: f64, top: f64) -> f64 {
+    match (s.polygon.is_some(), s.base) {
+        (false, Some(base)) => y0 + base,
+        _ => toe_height(poly, x0, y0, top),
+    }
+}
+
+/// The free surface: the outline's edges that no wall holds (the face, the crest and
+/// the ground in front of the toe), as segments. The fixed base, the right side and
+/// the walled part of the left side are not surface.
+pub fn free_surface(s: &SlopeScene) -> Vec<[[f64; 2]; 2]> {
+    let (poly, _) = outline(s);
+    let (x0, x1) = poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[0]), a.1.max(v[0])));
+    let (y0, y1) = poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[1]), a.1.max(v[1])));
+    let h_left = left_wall_height(s, &poly, x0, y0, y1);
+    let on = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    let n = poly.len();
+    (0..n)
+        .map(|k| [poly[k], poly[(k + 1) % n]])
+        .filter(|[a, b]| {
+            let base = on(a[1], y0) && on(b[1], y0);
+            let right = on(a[0], x1) && on(b[0], x1);
+            let left = on(a[0], x0) && on(b[0], x0) && a[1].max(b[1]) <= h_left + 1e-9;
+            !(base || right || left)
+        })
+        .collect()
+}
+
+/// Distance from (x, y) to the nearest of `segments` (∞ without any).
+pub fn distance_to(segments: &[[[f64; 2]; 2]], x: f64, y: f64) -> f64 {
+    segments
+        .iter()
+        .map(|[a, b]| {
+            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+            let len2 = ex * ex + ey * ey;
+            let t = if len2 > 0.0 { (((x - a[0]) * ex + (y - a[1]) * ey) / len2).clamp(0.0, 1.0) } else { 0.0 };
+            (x - a[0] - t * ex).hypot(y - a[1] - t * ey)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// For a polygon, the height of the left side wall: up to the lowest vertex on x = x0
@@ -178,6 +218,47 @@ mod tests {
             (0..p.len()).all(|i| !(p.kind[i] == Kind::Wall && p.x[i] < 0.0 && p.y[i] > 0.0)),
             "wall on the free face"
         );
+    }
+
+    #[test]
+    fn the_free_surface_is_the_face_the_crest_and_the_toe_flat() {
+        // Parametric 45° slope: toe flat y = 5 (x 0–10), face to the crest edge (20, 15),
+        // crest to x = 35; base, right side and the left side below y = 5 are walled.
+        let surface = free_surface(&scene(45.0));
+        assert_eq!(surface.len(), 3, "{surface:?}");
+        // Below the middle of the face, 1 m in along its normal.
+        let (nx, ny) = (std::f64::consts::FRAC_1_SQRT_2, -std::f64::consts::FRAC_1_SQRT_2);
+        let d = distance_to(&surface, 15.0 + nx, 10.0 + ny);
+        assert!((d - 1.0).abs() < 1e-12, "{d}");
+        // Near the fixed base and the right roller: the depth is to the crest, 14.5 m up.
+        assert!((distance_to(&surface, 34.5, 0.5) - 14.5).abs() < 1e-12);
+        // Near the walled left side under the toe flat: 1 m below the flat.
+        assert!((distance_to(&surface, 0.2, 4.0) - 1.0).abs() < 1e-12);
+        // A vertical cut: the whole left edge is the face.
+        let vertical = SlopeScene { toe: Some(0.0), base: Some(0.0), angle: Some(90.0), ..scene(90.0) };
+        let surface = free_surface(&vertical);
+        assert_eq!(surface.len(), 2, "{surface:?}");
+        assert!((distance_to(&surface, 0.3, 2.0) - 0.3).abs() < 1e-12);
+        // A polygon (the paper's condition A section): the 40 m foundation's top is surface,
+        // the left side below it is not.
+        let paper = SlopeScene {
+            polygon: Some(vec![
+                [0.0, 0.0],
+                [509.0, 0.0],
+                [509.0, 486.0],
+                [310.0, 486.0],
+                [280.0, 420.0],
+                [220.0, 300.0],
+                [140.0, 160.0],
+                [60.0, 40.0],
+                [0.0, 40.0],
+            ]),
+            ..scene(45.0)
+        };
+        let surface = free_surface(&paper);
+        assert_eq!(surface.len(), 6, "{surface:?}");
+        assert!((distance_to(&surface, 1.0, 30.0) - 10.0).abs() < 1e-12);
+        assert!((distance_to(&surface, 500.0, 480.0) - 6.0).abs() < 1e-9);
     }
 
     #[test]
