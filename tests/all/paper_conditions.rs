@@ -25,4 +25,11 @@ fn condition_a_long_fissures_end_ok_below_the_unfissured_slope() {
     let sf = sf[0].expect("an ok run has an SF");
     assert!((1.5..=2.8125).contains(&sf), "SF {sf}: the unfissured slope's is 2.78 at 10 m");
     assert_levels_converge_or_run_away(&levels);
+    // A face failure: its cracks lie below the face, not half the slope's height in.
+    let depth = |k: &str| match runs.column(k) {
+        Some(ColumnData::OptF64(v)) => v[0].expect("an ok run with cracks has a crack depth"),
+        _ => panic!("{k} column"),
+    };
+    let (median, p90) = (depth("crack_depth_median"), depth("crack_depth_p90"));
+    assert!(0.0 < median && median <= p90 && p90 < 0.5 * 486.0, "crack depth median {median} m, p90 {p90} m");
 }
