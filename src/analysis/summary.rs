@@ -13,7 +13,9 @@
 //!   `sf` < threshold, or it was unstable at a start factor ≤ threshold. `pf_low`,
 //!   `pf_high`: the 95% Wilson score interval ([`wilson`]).
 //! * **Reliability index** `beta = (sf_mean − threshold) / sf_sd`.
-//! * **Crack counts**: means over the `ok` runs (counted in the first failed state).
+//! * **Crack counts**: means over the `ok` runs (counted in the first failed state),
+//!   and, when the table has them (slope runs since 2026-12-22), the means of
+//!   `crack_depth_median` and `crack_depth_p90` (how deep the cracks reach).
 //! * **Counts**: `n` (all rows), `no_failure`, `unstable_at_start`, `failed` (status
 //!   `error`, `panic`, `diverged` or `not_converged`: no answer) and `diverged`.
 
@@ -57,6 +59,9 @@ pub fn read_runs(path: &Path) -> Result<DataFrame> {
 const NEEDED: [&str; 8] =
     ["status", "sf", "sf_high", "cracks_tensile", "cracks_shear", "cracks_total", "fissure_particles", "run_index"];
 
+/// Columns averaged over the `ok` runs when the table has them (older tables do not).
+const OPTIONAL_MEANS: [&str; 2] = ["crack_depth_median", "crack_depth_p90"];
+
 /// The summary table: one row per distinct value of `by`, sorted by it.
 pub fn summarize(runs: DataFrame, by: &[String], threshold: f64) -> Result<DataFrame> {
     let names: Vec<String> = runs.get_column_names().iter().map(|s| s.to_string()).collect();
@@ -81,7 +86,7 @@ pub fn summarize(runs: DataFrame, by: &[String], threshold: f64) -> Result<DataF
     let sf = col("sf").filter(ok.clone());
     let q = |p: f64, name: &str| sf.clone().quantile(lit(p), QuantileMethod::Linear).alias(name);
     let mean_ok = |c: &str| col(c).cast(DataType::Float64).filter(ok.clone()).mean().alias(format!("{c}_mean"));
-    let aggs = vec![
+    let mut aggs = vec![
         len().alias("n"),
         sf.clone().count().alias("n_sf"),
         sf.clone().mean().alias("sf_mean"),
@@ -102,6 +107,7 @@ pub fn summarize(runs: DataFrame, by: &[String], threshold: f64) -> Result<DataF
         count(failed, "failed"),
         count(st(RunStatus::Diverged), "diverged"),
     ];
+    aggs.extend(OPTIONAL_MEANS.iter().filter(|c| names.iter().any(|n| n == *c)).map(|c| mean_ok(c)));
     let keys: Vec<Expr> = by.iter().map(|k| col(k.as_str())).collect();
     let sort_by: Vec<PlSmallStr> = by.iter().map(|k| k.as_str().into()).collect();
     let mut df = runs.lazy().group_by(keys).agg(aggs).sort(sort_by, SortMultipleOptions::default()).collect()?;
@@ -158,18 +164,57 @@ fn order(df: DataFrame, by: &[String]) -> Result<DataFrame> {
         "cracks_shear_mean",
         "cracks_total_mean",
         "fissure_particles_mean",
+        "crack_depth_median_mean",
+        "crack_depth_p90_mean",
         "no_failure",
         "unstable_at_start",
         "failed",
         "diverged",
     ];
-    let cols: Vec<&str> = by.iter().map(String::as_str).chain(rest).collect();
+    let present = |c: &&str| df.get_column_names().iter().any(|n| n.as_str() == *c);
+    let cols: Vec<&str> = by.iter().map(String::as_str).chain(rest.into_iter().filter(present)).collect();
     Ok(df.select(cols)?)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn runs(depth: bool) -> DataFrame {
+        let mut df = df!(
+            "case_id" => [0u64, 0, 0, 1],
+            "run_index" => [0u64, 1, 2, 3],
+            "status" => ["ok", "ok", "diverged", "ok"],
+            "sf" => [Some(2.0), Some(3.0), None, Some(1.5)],
+            "sf_high" => [Some(2.1), Some(3.1), None, Some(1.6)],
+            "cracks_tensile" => [Some(10i64), Some(20), None, Some(5)],
+            "cracks_shear" => [Some(1i64), Some(2), None, Some(3)],
+            "cracks_total" => [Some(11i64), Some(22), None, Some(8)],
+            "fissure_particles" => [Some(0i64), Some(0), None, Some(0)],
+        )
+        .unwrap();
+        if depth {
+            df.with_column(Column::new("crack_depth_median".into(), [Some(4.0), Some(8.0), Some(100.0), None]))
+                .unwrap();
+            df.with_column(Column::new("crack_depth_p90".into(), [Some(6.0), Some(12.0), None, None])).unwrap();
+        }
+        df
+    }
+
+    /// The crack depths are averaged over the `ok` runs when the table has them, and
+    /// a table without them (written before 2026-12-22) still summarizes.
+    #[test]
+    fn crack_depths_are_averaged_over_ok_runs_when_present() {
+        let by = ["case_id".to_string()];
+        let s = summarize(runs(true), &by, 1.0).unwrap();
+        let f = |c: &str| s.column(c).unwrap().f64().unwrap().iter().collect::<Vec<_>>();
+        assert_eq!(f("crack_depth_median_mean"), [Some(6.0), None]);
+        assert_eq!(f("crack_depth_p90_mean"), [Some(9.0), None]);
+        assert_eq!(f("cracks_total_mean"), [Some(16.5), Some(8.0)]);
+        let old = summarize(runs(false), &by, 1.0).unwrap();
+        assert!(old.column("crack_depth_median_mean").is_err());
+        assert_eq!(old.width() + 2, s.width());
+    }
 
     #[test]
     fn wilson_bounds_are_exact_at_none_and_all() {
