@@ -55,6 +55,8 @@ fn polars_reads_runs_parquet_with_its_schema_and_metadata() {
         ("steps", DataType::Int64),
         ("period", DataType::Float64),
         ("peak_stress", DataType::Float64),
+        ("crack_depth_median", DataType::Float64),
+        ("crack_depth_p90", DataType::Float64),
         ("fissure_count", DataType::Int64),
         ("fissure_length_mean", DataType::Float64),
         ("fissure_dip_mean", DataType::Float64),
