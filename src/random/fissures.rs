@@ -36,6 +36,14 @@ pub struct Fissure {
     pub dip: f64,
 }
 
+/// Distance from (x, y) to the segment from `a` to `b`.
+pub fn segment_distance(a: [f64; 2], b: [f64; 2], x: f64, y: f64) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 { (((x - a[0]) * dx + (y - a[1]) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    ((x - a[0] - t * dx).powi(2) + (y - a[1] - t * dy).powi(2)).sqrt()
+}
+
 impl Fissure {
     /// End points by Eq. 12 (corrected) from the centre, length and dip (degrees).
     pub fn from_centre(cx: f64, cy: f64, length: f64, dip: f64) -> Self {
@@ -46,10 +54,7 @@ impl Fissure {
 
     /// Distance from (x, y) to the segment.
     pub fn distance_to(&self, x: f64, y: f64) -> f64 {
-        let (dx, dy) = (self.x1 - self.x0, self.y1 - self.y0);
-        let len2 = dx * dx + dy * dy;
-        let t = if len2 > 0.0 { (((x - self.x0) * dx + (y - self.y0) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
-        ((x - self.x0 - t * dx).powi(2) + (y - self.y0 - t * dy).powi(2)).sqrt()
+        segment_distance([self.x0, self.y0], [self.x1, self.y1], x, y)
     }
 
     /// The unit normal (−t_y, t_x) of the segment's direction t from end 0 to end 1

@@ -16,6 +16,7 @@
 use super::lattice::{self, fill_rect};
 use super::material::Elastic;
 use super::{Body, Geometry, wall_layers};
+use crate::random::fissures::segment_distance;
 use crate::solver::model::MonitorPoint;
 use crate::sph::{Particles, WallKind};
 use crate::study::schema::SlopeScene;
@@ -49,6 +50,12 @@ pub fn outline(s: &SlopeScene) -> (Vec<[f64; 2]>, [f64; 2]) {
     (poly, [x_crest, base + h])
 }
 
+/// The outline's ((x min, x max), (y min, y max)).
+fn extents(poly: &[[f64; 2]]) -> ((f64, f64), (f64, f64)) {
+    let range = |k: usize| poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[k]), a.1.max(v[k])));
+    (range(0), range(1))
+}
+
 /// Even–odd point-in-polygon test.
 pub fn inside(poly: &[[f64; 2]], x: f64, y: f64) -> bool {
     let mut c = false;
@@ -66,8 +73,7 @@ pub fn build(s: &SlopeScene, material: &Elastic, support: f64) -> Geometry {
     let dx = s.spacing;
     let t = wall_layers(dx, support) as f64 * dx;
     let (poly, crest) = outline(s);
-    let (x0, x1) = poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[0]), a.1.max(v[0])));
-    let (y0, y1) = poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[1]), a.1.max(v[1])));
+    let ((x0, x1), (y0, y1)) = extents(&poly);
     // Walls start where the lattice ends, not where the outline does: a lattice cell
     // that overhangs the outline would otherwise sit a fraction of dx from the wall.
     let (x1, y1) = (lattice::snap(x0, x1, dx), lattice::snap(y0, y1, dx));
@@ -124,8 +130,7 @@ fn left_wall_height(s: &SlopeScene, poly: &[[f64; 2]], x0: f64, y0: f64, top: f6
 /// the walled part of the left side are not surface.
 pub fn free_surface(s: &SlopeScene) -> Vec<[[f64; 2]; 2]> {
     let (poly, _) = outline(s);
-    let (x0, x1) = poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[0]), a.1.max(v[0])));
-    let (y0, y1) = poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[1]), a.1.max(v[1])));
+    let ((x0, x1), (y0, y1)) = extents(&poly);
     let h_left = left_wall_height(s, &poly, x0, y0, y1);
     let on = |a: f64, b: f64| (a - b).abs() < 1e-9;
     let n = poly.len();
@@ -142,15 +147,7 @@ pub fn free_surface(s: &SlopeScene) -> Vec<[[f64; 2]; 2]> {
 
 /// Distance from (x, y) to the nearest of `segments` (∞ without any).
 pub fn distance_to(segments: &[[[f64; 2]; 2]], x: f64, y: f64) -> f64 {
-    segments
-        .iter()
-        .map(|[a, b]| {
-            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-            let len2 = ex * ex + ey * ey;
-            let t = if len2 > 0.0 { (((x - a[0]) * ex + (y - a[1]) * ey) / len2).clamp(0.0, 1.0) } else { 0.0 };
-            (x - a[0] - t * ex).hypot(y - a[1] - t * ey)
-        })
-        .fold(f64::INFINITY, f64::min)
+    segments.iter().map(|&[a, b]| segment_distance(a, b, x, y)).fold(f64::INFINITY, f64::min)
 }
 
 /// For a polygon, the height of the left side wall: up to the lowest vertex on x = x0
