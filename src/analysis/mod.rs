@@ -5,6 +5,7 @@ pub mod accuracy;
 pub mod charts;
 pub mod crack_history;
 pub mod export;
+pub mod fissure_traces;
 pub mod paired;
 pub mod plots;
 pub mod run_pictures;

@@ -148,7 +148,14 @@ pub struct ParticleMap<'a> {
     pub legend: &'a [(&'a str, RGBColor)],
     /// Particle spacing (sets the dot size).
     pub spacing: f64,
+    /// Polylines drawn over the particles in [`LINE`] (the fissures' traces), and their
+    /// legend entry; none: `&[]`.
+    pub lines: &'a [Vec<(f64, f64)>],
+    pub lines_label: &'a str,
 }
+
+/// The colour of a particle map's lines.
+pub const LINE: RGBColor = RGBColor(0, 0, 0);
 
 /// Writes a particle map to `path` (PNG, about 900 pixels on its longer side).
 pub fn particle_map(path: &Path, title: &str, map: &ParticleMap) -> anyhow::Result<()> {
@@ -199,26 +206,47 @@ fn map_chart<'a, DB: DrawingBackend>(
 }
 
 /// Several particle maps side by side (`panels`: caption and map, on a grid of
-/// `columns`), under one title; each map to the same scale.
+/// `columns`), under one title; each map to the same scale. The legend is a strip above
+/// the maps, where it covers no particle (one panel is drawn as large as
+/// [`particle_map`] draws).
 pub fn particle_maps(path: &Path, title: &str, panels: &[(String, ParticleMap)], columns: usize) -> anyhow::Result<()> {
     atomically(path, |tmp| {
         register_font();
         let err = draw_err(tmp);
         let Some((_, first)) = panels.first() else { return Err(anyhow!("no panels to draw")) };
-        let (w, h, scale) = map_size(first.x, first.y, 560.0);
+        let (w, h, scale) = map_size(first.x, first.y, if panels.len() == 1 { 820.0 } else { 560.0 });
         let columns = columns.clamp(1, panels.len());
         let rows = panels.len().div_ceil(columns);
         let root = BitMapBackend::new(tmp, (w * columns as u32, h * rows as u32 + 70)).into_drawing_area();
         root.fill(&WHITE).map_err(&err)?;
         let body = root.titled(title, (FONT, 22)).map_err(&err)?;
-        // One legend for all panels, in a strip above them, where it covers no particle.
-        let (strip, body) = body.split_vertically(34);
+        // One legend for all panels, in a strip above them, where it covers no particle:
+        // as many rows of entries as the picture's width needs.
         let style = TextStyle::from((FONT, 15)).pos(Pos::new(HPos::Left, VPos::Center));
-        let mut at = 70;
-        for &(name, color) in first.legend {
-            strip.draw(&Circle::new((at, 17), 6, color.filled())).map_err(&err)?;
-            strip.draw(&Text::new(name.to_string(), (at + 12, 17), style.clone())).map_err(&err)?;
-            at += 30 + 9 * name.chars().count() as i32;
+        let mut entries: Vec<(&str, Option<RGBColor>)> = first.legend.iter().map(|&(n, c)| (n, Some(c))).collect();
+        if !first.lines.is_empty() {
+            entries.push((first.lines_label, None));
+        }
+        let width = (w * columns as u32) as i32;
+        let mut placed = Vec::with_capacity(entries.len());
+        let (mut at, mut row) = (70, 0);
+        for &(name, color) in &entries {
+            let text = body.estimate_text_size(name, &style).map_err(&err)?.0 as i32;
+            if at > 70 && at + 24 + text > width - 20 {
+                (at, row) = (70, row + 1);
+            }
+            placed.push((name, color, at, 17 + 26 * row));
+            at += 24 + text + 26;
+        }
+        let (strip, body) = body.split_vertically(34 + 26 * row as u32);
+        for (name, color, x, y) in placed {
+            match color {
+                Some(c) => strip.draw(&Circle::new((x, y), 6, c.filled())).map_err(&err)?,
+                None => {
+                    strip.draw(&PathElement::new(vec![(x - 8, y), (x + 6, y)], LINE.stroke_width(2))).map_err(&err)?
+                }
+            }
+            strip.draw(&Text::new(name.to_string(), (x + 12, y), style.clone())).map_err(&err)?;
         }
         for ((caption, map), area) in panels.iter().zip(body.split_evenly((rows, columns))) {
             draw_map_on(&area, caption, map, scale, 17, false).map_err(&err)?;
@@ -247,6 +275,13 @@ fn draw_map_on<DB: DrawingBackend>(
             .draw_series(dots)?
             .label(format!("{name} ({count})"))
             .legend(move |(x, y)| Circle::new((x + 8, y), 5, color.filled()));
+    }
+    if !map.lines.is_empty() {
+        let lines = map.lines.iter().map(|l| PathElement::new(l.clone(), LINE.stroke_width(2)));
+        chart
+            .draw_series(lines)?
+            .label(map.lines_label)
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], LINE.stroke_width(2)));
     }
     if !legend {
         return Ok(());
@@ -372,7 +407,16 @@ mod tests {
             }
         }
         let legend = [("intact", RGBColor(200, 200, 200)), ("shear", RGBColor(214, 39, 40))];
-        let map = ParticleMap { x: &x, y: &y, class: &class, legend: &legend, spacing: 0.0025 };
+        let lines = [vec![(0.0, 0.0), (0.04, 0.09)]];
+        let map = ParticleMap {
+            x: &x,
+            y: &y,
+            class: &class,
+            legend: &legend,
+            spacing: 0.0025,
+            lines: &lines,
+            lines_label: "fissure",
+        };
         particle_map(&path, "damage", &map).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(bytes[..8], PNG);

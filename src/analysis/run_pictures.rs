@@ -4,12 +4,14 @@
 //! | --- | --- | --- |
 //! | `curve.png` | specimen | axial stress (MPa) against axial strain (%) |
 //! | `stress.png` | specimen | the largest principal stress σ1 of the final state (MPa, tension positive; the paper's Fig. 4 shows this field) |
-//! | `damage.png` | anything that can break or yield | final particles by state (intact, tensile, shear, fissure; plastic for Mohr–Coulomb) |
+//! | `damage.png` | anything that can break or yield | final particles by state (intact, tensile, shear, fissure band; plastic for Mohr–Coulomb), the fissures drawn as black traces carried with the body (`fissure_traces`) |
 //! | `levels.png` | stability analysis | monitor displacement at the end of each level against the factor, stable and failed levels apart |
-//! | `failure_sequence.png` | stability analysis with fracture that found a failure | the first failed level's cracks in the order they formed: at its start, after a quarter, half and all of its new cracks (where the failure starts, which way the slip surface runs, what breaks up after) |
+//! | `failure_sequence.png` | stability analysis with fracture that found a failure | the first failed level's cracks in the order they formed: at its start, after a quarter, half and all of its new cracks (where the failure starts, which way the slip surface runs, what breaks up after); fissures as traces |
+//! | `failed_level.png` | the same | the last of those stages alone: the damage field at the end of the first failed level (the paper's appendix figures) |
 //! | `cracks.png` | brittle or fissured runs with a history | tensile and shear crack counts over the run |
 //! | `monitors.png` | dynamic runs (plate) | monitor displacement over time |
 
+use super::fissure_traces;
 use super::plots::{self, Labels, PALETTE, ParticleMap, Series};
 use crate::physics::plasticity::DruckerPrager;
 use crate::run::RunResult;
@@ -22,7 +24,9 @@ use std::path::Path;
 const INTACT: RGBColor = RGBColor(200, 200, 200);
 const TENSILE: RGBColor = RGBColor(31, 119, 180);
 const SHEAR: RGBColor = RGBColor(214, 39, 40);
-const FISSURE: RGBColor = RGBColor(20, 20, 20);
+/// The fissure band's particles (their pairs across the fissure are cut); the fissure
+/// itself is drawn over them as a black trace.
+const FISSURE: RGBColor = RGBColor(222, 190, 130);
 
 /// Writes the run's pictures into `out`; returns the file names written.
 pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<String>> {
@@ -71,8 +75,9 @@ pub fn write(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<Vec<Str
         let y = format!("{name} displacement at the level's end (m)");
         plots::line_chart(&out.join("levels.png"), Labels { title: &title, x: "factor", y: &y }, &series)?;
         wrote.push("levels.png".to_string());
-        if model.fracture.is_some() && failure_sequence(&out.join("failure_sequence.png"), study, r)? {
+        if model.fracture.is_some() && failure_sequence(out, study, r)? {
             wrote.push("failure_sequence.png".to_string());
+            wrote.push("failed_level.png".to_string());
         }
     }
     if model.fracture.is_some()
@@ -141,14 +146,27 @@ fn damage(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<()> {
         ("intact", INTACT),
         ("tensile crack", TENSILE),
         (if plastic_label { "plastic" } else { "shear crack" }, SHEAR),
-        ("fissure", FISSURE),
+        ("fissure band", FISSURE),
     ];
+    let ux: Vec<f64> = solids.iter().map(|&i| p.x[i] - p.x_ref[i]).collect();
+    let uy: Vec<f64> = solids.iter().map(|&i| p.y[i] - p.y_ref[i]).collect();
+    let (x_ref, y_ref): (Vec<f64>, Vec<f64>) = solids.iter().map(|&i| (p.x_ref[i], p.y_ref[i])).unzip();
+    let lines = fissure_traces::traces(&model.fissures, &x_ref, &y_ref, &ux, &uy, model.dx);
     let title = format!("{}: final state", study.name);
-    plots::particle_map(path, &title, &ParticleMap { x: &x, y: &y, class: &class, legend: &legend, spacing: model.dx })
+    let map = ParticleMap {
+        x: &x,
+        y: &y,
+        class: &class,
+        legend: &legend,
+        spacing: model.dx,
+        lines: &lines,
+        lines_label: "fissure",
+    };
+    plots::particle_map(path, &title, &map)
 }
 
 /// The first failed level's cracks in the order they formed (`failed_at`), drawn on
-/// the particles' reference positions: the level's start state (the stable state it
+/// the particles' reference positions with the fissures' traces through the body: the level's start state (the stable state it
 /// began from) and the states after a quarter, half and all of its new cracks. `false`
 /// (nothing drawn) without a failed level or with fewer than four new cracks.
 ///
@@ -156,7 +174,11 @@ fn damage(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<()> {
 /// including the break-up of the sliding mass; the order shows the mechanism (for the
 /// paper's simple slope: a shear band from the toe to the band below the crest, then
 /// the wedge above it).
-fn failure_sequence(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<bool> {
+///
+/// Writes `failure_sequence.png` (the four stages) and `failed_level.png` (the last
+/// stage alone, larger: the paper's appendix figures, the damage field at the end of
+/// the first failed level) into `out`.
+fn failure_sequence(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<bool> {
     let Some(st) = &r.stability else { return Ok(false) };
     let Some(high) = st.sf_high else { return Ok(false) };
     let Some(failing) = st.levels.iter().rev().find(|l| !l.stable && l.factor == high) else { return Ok(false) };
@@ -189,18 +211,14 @@ fn failure_sequence(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result
         ("cracked before the level", RGBColor(110, 110, 110)),
         ("new tensile crack", TENSILE),
         ("new shear crack", SHEAR),
-        ("fissure", FISSURE),
+        ("fissure band", FISSURE),
     ];
+    let zero = vec![0.0; solids.len()];
+    let lines = fissure_traces::traces(&r.solver.model.fissures, &x, &y, &zero, &zero, r.solver.model.dx);
     let class_at = |shown: usize| -> Vec<usize> {
         solids
             .iter()
-            .map(|&i| match (p.state[i], order[i]) {
-                (State::Fissure, _) => 4,
-                (_, k) if k < before => 1,
-                (State::Tensile, k) if k < shown => 2,
-                (State::Shear, k) if k < shown => 3,
-                _ => 0,
-            })
+            .map(|&i| stage_class(p.state[i], order[i], p.joint_normal[i] != [0.0, 0.0], before, shown))
             .collect()
     };
     let steps = [(0, "at its start"), (new / 4, "a quarter of its new cracks"), (new / 2, "half"), (new, "all")];
@@ -210,15 +228,51 @@ fn failure_sequence(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result
         .zip(&classes)
         .map(|(&(k, what), class)| {
             let caption = format!("{what}: {} cracks", before + k);
-            (caption, plots::ParticleMap { x: &x, y: &y, class, legend: &legend, spacing: r.solver.model.dx })
+            let map = plots::ParticleMap {
+                x: &x,
+                y: &y,
+                class,
+                legend: &legend,
+                spacing: r.solver.model.dx,
+                lines: &lines,
+                lines_label: "fissure",
+            };
+            (caption, map)
         })
         .collect();
     let title = format!(
         "{}: the failed level F = {high} (from {}), its cracks in the order they formed",
         study.name, failing.start_factor
     );
-    plots::particle_maps(path, &title, &panels, 2)?;
+    plots::particle_maps(&out.join("failure_sequence.png"), &title, &panels, 2)?;
+    let title = format!(
+        "{}: the first failed level F = {high} (from {}), {} cracks at its end",
+        study.name,
+        failing.start_factor,
+        before + new
+    );
+    let (_, map) = panels.into_iter().last().expect("four panels");
+    let count = |c: usize| map.class.iter().filter(|&&k| k == c).count();
+    let caption =
+        format!("new in the level: {} tensile, {} shear cracks; {} cracked before it", count(2), count(3), count(1));
+    plots::particle_maps(&out.join("failed_level.png"), &title, &[(caption, map)], 1)?;
     Ok(true)
+}
+
+/// A particle's class in a stage of the failure sequence that shows the first `shown`
+/// cracks (in the order they formed; `order` is the particle's place in it, `usize::MAX`
+/// if it never cracked), of which the first `before` formed before the level: 0 intact,
+/// 1 cracked before the level, 2 new tensile, 3 new shear, 4 fissure band (`band`: the
+/// particle began in one; it stays band until its crack is shown).
+fn stage_class(state: State, order: usize, band: bool, before: usize, shown: usize) -> usize {
+    match (state, order) {
+        (State::Fissure, _) => 4,
+        (_, k) if k < before => 1,
+        (State::Tensile, k) if k < shown => 2,
+        (State::Shear, k) if k < shown => 3,
+        _ if band => 4,
+        _ => 0,
+    }
 }
 
 /// The largest principal stress of the final state, σ1 = (σxx + σyy)/2 +
@@ -243,7 +297,22 @@ pub fn largest_principal(stress: [f64; 4]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::largest_principal;
+    use super::{largest_principal, stage_class};
+    use crate::sph::State;
+
+    #[test]
+    fn a_crack_shows_from_its_stage_on_and_a_band_particle_stays_band_until_then() {
+        // 10 cracks, 2 before the level; the stage shows the first 6.
+        let at = |state, order, band| stage_class(state, order, band, 2, 6);
+        assert_eq!(at(State::Tensile, 1, false), 1);
+        assert_eq!(at(State::Tensile, 4, false), 2);
+        assert_eq!(at(State::Shear, 5, false), 3);
+        assert_eq!(at(State::Shear, 7, false), 0);
+        assert_eq!(at(State::Tensile, 8, true), 4);
+        assert_eq!(at(State::Tensile, 3, true), 2);
+        assert_eq!(at(State::Fissure, usize::MAX, true), 4);
+        assert_eq!(at(State::Intact, usize::MAX, false), 0);
+    }
 
     #[test]
     fn the_largest_principal_stress_by_hand() {

@@ -86,7 +86,8 @@ pub struct Particles {
     /// Pressure offset from plastic volume change and cut-offs: p = EOS(ρ, e) + p_shift.
     pub p_shift: Vec<f64>,
     /// Unit normal of the fissure a band particle lies on (physics::weak_plane); [0, 0]
-    /// for every other particle.
+    /// for every other particle. Set once when the fissures are marked, and kept when a
+    /// band particle cracks: non-zero exactly for the particles that began in a band.
     pub joint_normal: Vec<[f64; 2]>,
 }
 

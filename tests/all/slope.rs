@@ -230,6 +230,7 @@ fn a_failed_brittle_slope_draws_its_failure_sequence() {
     let o = iksph(&["run", s(&study), "--out", s(&out), "--threads", "1", "--quiet", "--set", "scene.spacing=2.0"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(png(&out.join("damage.png")) && png(&out.join("failure_sequence.png")));
+    assert!(png(&out.join("failed_level.png")));
     let plastic = scratch("slope/failure_sequence_mc");
     let o = iksph(&[
         "run",
@@ -252,6 +253,7 @@ fn a_failed_brittle_slope_draws_its_failure_sequence() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(png(&plastic.join("levels.png")) && !plastic.join("failure_sequence.png").exists());
+    assert!(!plastic.join("failed_level.png").exists());
 }
 
 /// `analysis.geostatic_tolerance` sets the elastic geostatic step's tolerance alone: with
