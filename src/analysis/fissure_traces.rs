@@ -34,19 +34,23 @@ pub fn traces(
         return Vec::new();
     }
     let step = 0.25 * dx;
-    let reach = 0.75 * dx;
-    let mut out = Vec::new();
+    // Every fissure's samples in one query, so the particles' grid is built once.
+    let (mut qx, mut qy, mut ends) = (Vec::new(), Vec::new(), Vec::with_capacity(fissures.len()));
     for f in fissures {
         let n = ((f.length.max(0.0) / step).ceil() as usize).max(1);
-        let (qx, qy): (Vec<f64>, Vec<f64>) = (0..=n)
-            .map(|k| {
-                let t = k as f64 / n as f64;
-                (f.x0 + t * (f.x1 - f.x0), f.y0 + t * (f.y1 - f.y0))
-            })
-            .unzip();
-        let near = NeighbourList::between(&qx, &qy, x_ref, y_ref, reach);
-        let mut line: Vec<(f64, f64)> = Vec::new();
         for k in 0..=n {
+            let t = k as f64 / n as f64;
+            qx.push(f.x0 + t * (f.x1 - f.x0));
+            qy.push(f.y0 + t * (f.y1 - f.y0));
+        }
+        ends.push(qx.len());
+    }
+    let near = NeighbourList::between(&qx, &qy, x_ref, y_ref, 0.75 * dx);
+    let mut out = Vec::new();
+    let mut first = 0;
+    for end in ends {
+        let mut line: Vec<(f64, f64)> = Vec::new();
+        for k in first..end {
             let nearest = near.of(k).iter().map(|&j| j as usize).min_by(|&a, &b| {
                 let d = |j: usize| (x_ref[j] - qx[k]).powi(2) + (y_ref[j] - qy[k]).powi(2);
                 d(a).total_cmp(&d(b)).then(a.cmp(&b))
@@ -64,6 +68,7 @@ pub fn traces(
             line.push(point);
         }
         flush(&mut line, &mut out);
+        first = end;
     }
     out
 }
@@ -101,6 +106,12 @@ mod tests {
         // A fissure wholly in the air above the body has no trace.
         let above = Fissure::from_centre(5.0, 15.0, 8.0, 30.0);
         assert!(traces(&[above], &x, &y, &zero, &zero, 1.0).is_empty());
+        // Several fissures: each gives its own traces, in order.
+        let down = Fissure::from_centre(2.0, 5.0, 4.0, 90.0);
+        let all = traces(&[above, f, down], &x, &y, &zero, &zero, 1.0);
+        assert_eq!(all.len(), 2);
+        assert_eq!(all[0], t[0]);
+        assert!(all[1].iter().all(|p| (p.0 - 2.0).abs() < 1e-12) && all[1].len() == 17, "{:?}", all[1]);
     }
 
     #[test]
