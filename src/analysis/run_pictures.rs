@@ -165,9 +165,10 @@ fn damage(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<()> {
     plots::particle_map(path, &title, &map)
 }
 
-/// The first failed level's cracks in the order they formed (`failed_at`), drawn on
-/// the particles' reference positions with the fissures' traces through the body: the level's start state (the stable state it
-/// began from) and the states after a quarter, half and all of its new cracks. `false`
+/// The first failed level's cracks (the lowest factor that failed, the SF bracket's
+/// upper end) in the order they formed (`failed_at`), drawn on the particles' reference
+/// positions with the fissures' traces through the body: the level's start state (the
+/// stable state it began from) and the states after a quarter, half and all of its new cracks. `false`
 /// (nothing drawn) without a failed level or with fewer than four new cracks.
 ///
 /// The final state alone shows everything that broke while the crest moved 0.02·H,
