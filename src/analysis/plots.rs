@@ -148,11 +148,13 @@ pub struct ParticleMap<'a> {
     pub legend: &'a [(&'a str, RGBColor)],
     /// Particle spacing (sets the dot size).
     pub spacing: f64,
-    /// Polylines drawn over the particles in [`LINE`] (the fissures' traces), and their
-    /// legend entry; none: `&[]`.
+    /// The fissures' traces, drawn over the particles in [`LINE`] with the legend entry
+    /// [`LINES_LABEL`]; none: `&[]`.
     pub lines: &'a [Vec<(f64, f64)>],
-    pub lines_label: &'a str,
 }
+
+/// The legend entry of a particle map's lines.
+pub const LINES_LABEL: &str = "fissure";
 
 /// The colour of a particle map's lines.
 pub const LINE: RGBColor = RGBColor(0, 0, 0);
@@ -225,7 +227,7 @@ pub fn particle_maps(path: &Path, title: &str, panels: &[(String, ParticleMap)],
         let style = TextStyle::from((FONT, 15)).pos(Pos::new(HPos::Left, VPos::Center));
         let mut entries: Vec<(&str, Option<RGBColor>)> = first.legend.iter().map(|&(n, c)| (n, Some(c))).collect();
         if !first.lines.is_empty() {
-            entries.push((first.lines_label, None));
+            entries.push((LINES_LABEL, None));
         }
         let width = (w * columns as u32) as i32;
         let mut placed = Vec::with_capacity(entries.len());
@@ -280,7 +282,7 @@ fn draw_map_on<DB: DrawingBackend>(
         let lines = map.lines.iter().map(|l| PathElement::new(l.clone(), LINE.stroke_width(2)));
         chart
             .draw_series(lines)?
-            .label(map.lines_label)
+            .label(LINES_LABEL)
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], LINE.stroke_width(2)));
     }
     if !legend {
@@ -408,15 +410,7 @@ mod tests {
         }
         let legend = [("intact", RGBColor(200, 200, 200)), ("shear", RGBColor(214, 39, 40))];
         let lines = [vec![(0.0, 0.0), (0.04, 0.09)]];
-        let map = ParticleMap {
-            x: &x,
-            y: &y,
-            class: &class,
-            legend: &legend,
-            spacing: 0.0025,
-            lines: &lines,
-            lines_label: "fissure",
-        };
+        let map = ParticleMap { x: &x, y: &y, class: &class, legend: &legend, spacing: 0.0025, lines: &lines };
         particle_map(&path, "damage", &map).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(bytes[..8], PNG);

@@ -153,15 +153,7 @@ fn damage(path: &Path, study: &Study, r: &RunResult) -> anyhow::Result<()> {
     let (x_ref, y_ref): (Vec<f64>, Vec<f64>) = solids.iter().map(|&i| (p.x_ref[i], p.y_ref[i])).unzip();
     let lines = fissure_traces::traces(&model.fissures, &x_ref, &y_ref, &ux, &uy, model.dx);
     let title = format!("{}: final state", study.name);
-    let map = ParticleMap {
-        x: &x,
-        y: &y,
-        class: &class,
-        legend: &legend,
-        spacing: model.dx,
-        lines: &lines,
-        lines_label: "fissure",
-    };
+    let map = ParticleMap { x: &x, y: &y, class: &class, legend: &legend, spacing: model.dx, lines: &lines };
     plots::particle_map(path, &title, &map)
 }
 
@@ -229,15 +221,8 @@ fn failure_sequence(out: &Path, study: &Study, r: &RunResult) -> anyhow::Result<
         .zip(&classes)
         .map(|(&(k, what), class)| {
             let caption = format!("{what}: {} cracks", before + k);
-            let map = plots::ParticleMap {
-                x: &x,
-                y: &y,
-                class,
-                legend: &legend,
-                spacing: r.solver.model.dx,
-                lines: &lines,
-                lines_label: "fissure",
-            };
+            let map =
+                plots::ParticleMap { x: &x, y: &y, class, legend: &legend, spacing: r.solver.model.dx, lines: &lines };
             (caption, map)
         })
         .collect();
