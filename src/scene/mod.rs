@@ -154,6 +154,7 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
             HourglassControl { alpha: study.numerics.hourglass, viscosity: study.numerics.hourglass_viscosity },
         ),
         equilibrium_tolerance: study.numerics.equilibrium_tolerance,
+        equilibrium_at_rest: study.numerics.equilibrium_at_rest,
         monitors,
         constitutive,
         material_limits: true,

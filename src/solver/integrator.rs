@@ -265,6 +265,36 @@ impl Solver {
         (num / den).sqrt() / if g > 0.0 { g } else { 1.0 }
     }
 
+    /// The unbalanced-force ratio of the current positions and stresses *at rest*: with
+    /// every solid velocity set to zero, so without the forces that vanish at rest (the
+    /// artificial viscosity; the damping and the hourglass dashpot are never counted).
+    /// [`unbalanced_force_ratio`](Self::unbalanced_force_ratio) counts the viscosity, so
+    /// a body that still creeps can pass it with the viscosity holding part of its load.
+    /// One force evaluation; the state (velocities, forces, wall fields) is restored
+    /// bit for bit.
+    pub fn unbalanced_force_ratio_at_rest(&mut self) -> f64 {
+        let (vx, vy) = (self.model.particles.vx.clone(), self.model.particles.vy.clone());
+        let (acc, slip, dashpot, visits) =
+            (self.acc.clone(), self.model.slip_velocity.clone(), self.dashpot.clone(), self.pair_visits);
+        let inputs = std::mem::take(&mut self.inputs);
+        for i in 0..vx.len() {
+            if self.model.particles.kind[i] == Kind::Solid {
+                self.model.particles.vx[i] = 0.0;
+                self.model.particles.vy[i] = 0.0;
+            }
+        }
+        self.evaluate_forces();
+        let r = self.unbalanced_force_ratio();
+        self.model.particles.vx = vx;
+        self.model.particles.vy = vy;
+        self.acc = acc;
+        self.model.slip_velocity = slip;
+        self.dashpot = dashpot;
+        self.inputs = inputs;
+        self.pair_visits = visits;
+        r
+    }
+
     /// Kinetic energy of the body (debris left out), for the equilibrium criterion.
     pub fn body_kinetic_energy(&self) -> f64 {
         let p = &self.model.particles;

@@ -40,6 +40,9 @@ pub struct Model {
     /// Ganzenmüller hourglass control (`None`: off).
     pub hourglass: Option<HourglassControl>,
     pub equilibrium_tolerance: f64,
+    /// Whether equilibrium also needs the forces at rest balanced
+    /// (`Solver::unbalanced_force_ratio_at_rest`).
+    pub equilibrium_at_rest: bool,
     pub monitors: Vec<MonitorPoint>,
     pub constitutive: Constitutive,
     /// Whether plasticity and fracture act (off during the elastic geostatic step).

@@ -100,13 +100,23 @@ pub fn relax_while(
             // Both the forces and the motion must have died out: under adaptive damping a
             // creeping plastic body has a small damping coefficient and so a small
             // unbalanced force while it still moves.
-            if ratio < tol && solver.body_kinetic_energy() < tol * solver.strain_energy() {
+            if ratio < tol && solver.body_kinetic_energy() < tol * solver.strain_energy() && at_rest(solver, &mut ratio) {
                 on_output(solver);
                 return RelaxOutcome { converged: true, steps: k, ratio, divergence: None };
             }
         }
     }
     RelaxOutcome { converged: false, steps: max_steps, ratio, divergence: None }
+}
+
+/// Under `numerics.equilibrium_at_rest`, whether the forces at rest are balanced too
+/// (`ratio` then becomes their ratio, the stricter figure); always true without it.
+fn at_rest(solver: &mut Solver, ratio: &mut f64) -> bool {
+    if !solver.model.equilibrium_at_rest {
+        return true;
+    }
+    *ratio = solver.unbalanced_force_ratio_at_rest();
+    *ratio < solver.model.equilibrium_tolerance
 }
 
 /// Steps until `end_time` (dynamic; no quasi-static damping).

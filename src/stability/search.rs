@@ -49,6 +49,10 @@ pub struct Level {
     /// at its end.
     pub start_unbalanced_force_ratio: f64,
     pub unbalanced_force_ratio: f64,
+    /// The same at the level's end with every velocity set to zero
+    /// (`Solver::unbalanced_force_ratio_at_rest`): how far from a static equilibrium a
+    /// converged level is, the artificial viscosity's share taken out.
+    pub unbalanced_force_ratio_at_rest: f64,
     /// Largest non-elastic crest displacement δ during the level (m, `failure`).
     pub crest_inelastic: f64,
     pub monitor_dx: Vec<f64>,
@@ -203,6 +207,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     let crest_inelastic = trace.iter().copied().fold(0.0, f64::max);
     t.report(f, (solver.step - step0, solver.step), (crest_inelastic, c.threshold), true);
     let (tensile, shear) = crack_counts(solver);
+    let at_rest = solver.unbalanced_force_ratio_at_rest();
     let n = solver.model.monitors.len();
     let disp: Vec<[f64; 2]> = (0..n).map(|k| solver.monitor_displacement(k)).collect();
     let lvl = Level {
@@ -214,6 +219,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         stop_reason,
         start_unbalanced_force_ratio: start_ratio,
         unbalanced_force_ratio: outcome.ratio,
+        unbalanced_force_ratio_at_rest: at_rest,
         crest_inelastic,
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),

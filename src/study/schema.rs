@@ -297,6 +297,12 @@ pub struct Numerics {
     pub damping: Damping,
     /// Equilibrium when the unbalanced-force ratio falls below this.
     pub equilibrium_tolerance: f64,
+    /// Also require the forces *at rest* (every velocity set to zero, so without the
+    /// artificial viscosity) to be balanced to the tolerance before a relaxation counts
+    /// as converged. Off by default: a converged state's force at rest is 5-15 times the
+    /// tolerance (README "What converged means"), and asking for it costs several times
+    /// the steps.
+    pub equilibrium_at_rest: bool,
 }
 
 impl Default for Numerics {
@@ -313,6 +319,7 @@ impl Default for Numerics {
             hourglass_viscosity: 0.0,
             damping: Damping::Adaptive,
             equilibrium_tolerance: 1e-4,
+            equilibrium_at_rest: false,
         }
     }
 }

@@ -309,3 +309,39 @@ fn hourglass_dashpot_leaves_the_safety_factor_where_the_spring_raises_it() {
     assert!(names(&spring).contains(&"hourglass_control".to_string()));
     assert!(!names(plain).iter().any(|n| n.starts_with("hourglass")));
 }
+
+/// What "converged" means (README "What converged means"). The equilibrium tolerance is
+/// on the net acceleration, and that counts the artificial viscosity, a force that
+/// vanishes at rest: a level of the coarse cut at F = 1.5 converges at a net ratio below
+/// 1e-4 while its force at rest (the history's `unbalanced_force_ratio_at_rest`) is
+/// about 11 times that (1.14e-3 on 2026-12-22). `numerics.equilibrium_at_rest` asks for
+/// the force at rest too: the level then runs many times longer (26,760 steps against
+/// 1,410) and ends with it below the tolerance. Measuring it leaves the run as it was:
+/// a state that has been asked steps on bit for bit like one that has not.
+#[test]
+fn equilibrium_at_rest_is_stricter_than_the_net_force() {
+    let one_level = [COARSE, "analysis.start=1.5", "analysis.max_factor=1.501", "run.max_steps=40000"];
+    let level = |at_rest: &str| {
+        let sets: Vec<&str> = one_level.iter().copied().chain([at_rest]).collect();
+        let r = run_study(CUT, &sets);
+        let l = levels(&r)[0].clone();
+        (l, r.solver)
+    };
+    let tol = 1e-4;
+    let (net, mut solver) = level("numerics.equilibrium_at_rest=false");
+    assert!(net.converged && net.unbalanced_force_ratio < tol, "{net:?}");
+    assert!(net.unbalanced_force_ratio_at_rest > 3.0 * tol, "at rest {:e}", net.unbalanced_force_ratio_at_rest);
+    let (rest, _) = level("numerics.equilibrium_at_rest=true");
+    assert!(rest.converged && rest.unbalanced_force_ratio_at_rest < tol, "{rest:?}");
+    assert!(rest.steps > 3 * net.steps, "{} steps at rest against {}", rest.steps, net.steps);
+
+    let mut untouched = solver.clone();
+    let asked = solver.unbalanced_force_ratio_at_rest();
+    assert!(asked > 0.0);
+    for _ in 0..50 {
+        solver.advance().unwrap();
+        untouched.advance().unwrap();
+    }
+    let p = (&solver.model.particles, &untouched.model.particles);
+    assert!(p.0.x == p.1.x && p.0.y == p.1.y && p.0.vx == p.1.vx && p.0.txy == p.1.txy);
+}
