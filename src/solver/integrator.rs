@@ -56,6 +56,16 @@ pub struct Solver {
     dt_first: f64,
 }
 
+/// The unbalanced force at rest ([`Solver::unbalanced_force_at_rest`]), as ratios to
+/// the acting gravity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AtRest {
+    /// RMS of the kernel-averaged acceleration: the load-carrying field.
+    pub field: f64,
+    /// RMS of the particles' own accelerations (zero-energy modes included).
+    pub particles: f64,
+}
+
 /// One particle's new state from `update_state`.
 #[derive(Clone, Default)]
 struct Updated {
@@ -265,14 +275,22 @@ impl Solver {
         (num / den).sqrt() / if g > 0.0 { g } else { 1.0 }
     }
 
-    /// The unbalanced-force ratio of the current positions and stresses *at rest*: with
-    /// every solid velocity set to zero, so without the forces that vanish at rest (the
+    /// The unbalanced force of the current positions and stresses *at rest*: with every
+    /// solid velocity set to zero, so without the forces that vanish at rest (the
     /// artificial viscosity; the damping and the hourglass dashpot are never counted).
     /// [`unbalanced_force_ratio`](Self::unbalanced_force_ratio) counts the viscosity, so
     /// a body that still creeps can pass it with the viscosity holding part of its load.
-    /// One force evaluation; the state (velocities, forces, wall fields) is restored
-    /// bit for bit.
-    pub fn unbalanced_force_ratio_at_rest(&mut self) -> f64 {
+    ///
+    /// Two figures, as ratios to the acting gravity: `field`, the RMS of the at-rest
+    /// acceleration averaged over each particle's kernel (Shepard, over its solid
+    /// neighbours), and `particles`, the RMS of the particles' own. Most of the
+    /// difference is the zero-energy (checkerboard) modes of particle integration,
+    /// which the average removes (a (−1)^(i+j) pattern on the lattice to 0.1% with the
+    /// cubic spline at h = 1.3 dx) and which carry no load: 59–86% of a converged
+    /// vertical cut's at-rest force is that pattern, the smooth part 2–5% (README "What
+    /// converged means"). One force evaluation; the state (velocities, forces, wall
+    /// fields) is restored bit for bit.
+    pub fn unbalanced_force_at_rest(&mut self) -> AtRest {
         let (vx, vy) = (self.model.particles.vx.clone(), self.model.particles.vy.clone());
         let (acc, slip, dashpot, visits) =
             (self.acc.clone(), self.model.slip_velocity.clone(), self.dashpot.clone(), self.pair_visits);
@@ -284,7 +302,7 @@ impl Solver {
             }
         }
         self.evaluate_forces();
-        let r = self.unbalanced_force_ratio();
+        let r = AtRest { field: self.averaged_force_ratio(), particles: self.unbalanced_force_ratio() };
         self.model.particles.vx = vx;
         self.model.particles.vy = vy;
         self.acc = acc;
@@ -293,6 +311,44 @@ impl Solver {
         self.inputs = inputs;
         self.pair_visits = visits;
         r
+    }
+
+    /// RMS over the body of the Shepard average of `acc` over each particle's solid
+    /// neighbours (itself included), relative to the acting gravity.
+    fn averaged_force_ratio(&self) -> f64 {
+        let p = &self.model.particles;
+        let debris = self.debris();
+        let (kernel, acc, nl) = (&self.model.kernel, &self.acc, &self.nl);
+        let support2 = kernel.support().powi(2);
+        let averaged = map_particles(p.len(), |i| {
+            if p.kind[i] != Kind::Solid || debris[i] {
+                return [0.0; 2];
+            }
+            let w0 = kernel.w(0.0) * p.mass[i] / p.rho[i];
+            let (mut sum, mut weight) = ([w0 * acc[i][0], w0 * acc[i][1]], w0);
+            for &j in &nl.indices[nl.offsets[i]..nl.offsets[i + 1]] {
+                let j = j as usize;
+                let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
+                if p.kind[j] != Kind::Solid || r2 >= support2 {
+                    continue;
+                }
+                let w = kernel.w(r2.sqrt()) * p.mass[j] / p.rho[j];
+                sum[0] += w * acc[j][0];
+                sum[1] += w * acc[j][1];
+                weight += w;
+            }
+            [sum[0] / weight, sum[1] / weight]
+        });
+        let in_body = |i: usize| p.kind[i] == Kind::Solid && !debris[i];
+        let num = reduce::sum(p.len(), |i| {
+            if in_body(i) { p.mass[i] * (averaged[i][0].powi(2) + averaged[i][1].powi(2)) } else { 0.0 }
+        });
+        let den = reduce::sum(p.len(), |i| if in_body(i) { p.mass[i] } else { 0.0 });
+        let g = self.model.gravity * self.model.gravity_factor;
+        if den == 0.0 {
+            return 0.0;
+        }
+        (num / den).sqrt() / if g > 0.0 { g } else { 1.0 }
     }
 
     /// Kinetic energy of the body (debris left out), for the equilibrium criterion.
@@ -567,5 +623,36 @@ mod tests {
             (0..p.len()).find(|&i| p.kind[i] == Kind::Solid && p.x[i] < cx - 0.05 && p.y[i] > cy + 0.005).unwrap();
         solver.model.particles.xi[inner] = 0.0;
         assert!(!solver.debris()[inner]);
+    }
+
+    /// The kernel average of the at-rest force removes a checkerboard (−1)^(i+j) on the
+    /// lattice (the zero-energy modes) and keeps a smooth field: on a plate 45 particles
+    /// thick, a checkerboard under a smooth envelope that vanishes at the edges (where
+    /// the pattern cannot balance) averages to under 1% of its RMS, a uniform force to
+    /// itself exactly.
+    #[test]
+    fn the_kernel_average_removes_a_checkerboard_and_keeps_a_uniform_force() {
+        let study = crate::run::bench::plate_study(20_000);
+        let mut solver = Solver::new(crate::scene::build(&study, 1).unwrap().model);
+        solver.model.gravity = 9.81;
+        solver.model.gravity_factor = 1.0;
+        let (p, dx) = (&solver.model.particles, solver.model.dx);
+        let solid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
+        let range = |v: &[f64]| solid.iter().fold((f64::MAX, f64::MIN), |(a, b), &i| (a.min(v[i]), b.max(v[i])));
+        let ((x0, x1), (y0, y1)) = (range(&p.x_ref), range(&p.y_ref));
+        let envelope = |i: usize| {
+            let pi = std::f64::consts::PI;
+            ((pi * (p.x_ref[i] - x0) / (x1 - x0)).sin() * (pi * (p.y_ref[i] - y0) / (y1 - y0)).sin()).max(0.0)
+        };
+        let sign = |i: usize| {
+            let (a, b) = (((p.x_ref[i] - x0) / dx).round() as i64, ((p.y_ref[i] - y0) / dx).round() as i64);
+            if (a + b).rem_euclid(2) == 0 { 1.0 } else { -1.0 }
+        };
+        let checker: Vec<[f64; 2]> = (0..p.len()).map(|i| [0.0, 9.81 * sign(i) * envelope(i)]).collect();
+        solver.acc = checker;
+        let (raw, averaged) = (solver.unbalanced_force_ratio(), solver.averaged_force_ratio());
+        assert!(raw > 0.2 && averaged < 0.01 * raw, "checkerboard of RMS {raw} g averaged to {averaged} g");
+        solver.acc = vec![[9.81 * 0.6, 9.81 * 0.8]; solver.acc.len()];
+        assert!((solver.averaged_force_ratio() - 1.0).abs() < 1e-9);
     }
 }

@@ -19,7 +19,7 @@ pub mod timestep;
 
 pub use effects::Effects;
 pub use history::History;
-pub use integrator::Solver;
+pub use integrator::{AtRest, Solver};
 pub use model::Model;
 pub use relax::{RelaxOutcome, RunOutcome};
 pub use status::RunStatus;

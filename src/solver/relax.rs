@@ -109,13 +109,15 @@ pub fn relax_while(
     RelaxOutcome { converged: false, steps: max_steps, ratio, divergence: None }
 }
 
-/// Under `numerics.equilibrium_at_rest`, whether the forces at rest are balanced too
-/// (`ratio` then becomes their ratio, the stricter figure); always true without it.
+/// Under `numerics.equilibrium_at_rest`, whether the forces at rest are balanced too,
+/// kernel-averaged so that the zero-energy modes do not count
+/// (`Solver::unbalanced_force_at_rest`; `ratio` then becomes that figure); always true
+/// without it.
 fn at_rest(solver: &mut Solver, ratio: &mut f64) -> bool {
     if !solver.model.equilibrium_at_rest {
         return true;
     }
-    *ratio = solver.unbalanced_force_ratio_at_rest();
+    *ratio = solver.unbalanced_force_at_rest().field;
     *ratio < solver.model.equilibrium_tolerance
 }
 

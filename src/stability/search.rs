@@ -50,9 +50,11 @@ pub struct Level {
     pub start_unbalanced_force_ratio: f64,
     pub unbalanced_force_ratio: f64,
     /// The same at the level's end with every velocity set to zero
-    /// (`Solver::unbalanced_force_ratio_at_rest`): how far from a static equilibrium a
-    /// converged level is, the artificial viscosity's share taken out.
+    /// (`Solver::unbalanced_force_at_rest`): how far from a static equilibrium a
+    /// converged level is, the artificial viscosity's share taken out; averaged over
+    /// the kernel (the load-carrying field) and per particle (zero-energy modes too).
     pub unbalanced_force_ratio_at_rest: f64,
+    pub unbalanced_force_ratio_at_rest_particles: f64,
     /// Largest non-elastic crest displacement δ during the level (m, `failure`).
     pub crest_inelastic: f64,
     pub monitor_dx: Vec<f64>,
@@ -207,7 +209,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     let crest_inelastic = trace.iter().copied().fold(0.0, f64::max);
     t.report(f, (solver.step - step0, solver.step), (crest_inelastic, c.threshold), true);
     let (tensile, shear) = crack_counts(solver);
-    let at_rest = solver.unbalanced_force_ratio_at_rest();
+    let at_rest = solver.unbalanced_force_at_rest();
     let n = solver.model.monitors.len();
     let disp: Vec<[f64; 2]> = (0..n).map(|k| solver.monitor_displacement(k)).collect();
     let lvl = Level {
@@ -219,7 +221,8 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         stop_reason,
         start_unbalanced_force_ratio: start_ratio,
         unbalanced_force_ratio: outcome.ratio,
-        unbalanced_force_ratio_at_rest: at_rest,
+        unbalanced_force_ratio_at_rest: at_rest.field,
+        unbalanced_force_ratio_at_rest_particles: at_rest.particles,
         crest_inelastic,
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),

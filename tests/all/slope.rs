@@ -312,12 +312,13 @@ fn hourglass_dashpot_leaves_the_safety_factor_where_the_spring_raises_it() {
 
 /// What "converged" means (README "What converged means"). The equilibrium tolerance is
 /// on the net acceleration, and that counts the artificial viscosity, a force that
-/// vanishes at rest: a level of the coarse cut at F = 1.5 converges at a net ratio below
-/// 1e-4 while its force at rest (the history's `unbalanced_force_ratio_at_rest`) is
-/// about 11 times that (1.14e-3 on 2026-12-22). `numerics.equilibrium_at_rest` asks for
-/// the force at rest too: the level then runs many times longer (26,760 steps against
-/// 1,410) and ends with it below the tolerance. Measuring it leaves the run as it was:
-/// a state that has been asked steps on bit for bit like one that has not.
+/// vanishes at rest. A level of the coarse cut at F = 1.5 converges at a net ratio below
+/// 1e-4 while its force at rest is 2.0e-4 averaged over the kernel and 1.14e-3 per
+/// particle (2026-12-22; the difference is the zero-energy modes, which the average
+/// removes). `numerics.equilibrium_at_rest` asks for the averaged force at rest too:
+/// the level then runs longer (2,610 steps against 1,410) and ends with it below the
+/// tolerance, the zero-energy modes still above it. Measuring it leaves the run as it
+/// was: a state that has been asked steps on bit for bit like one that has not.
 #[test]
 fn equilibrium_at_rest_is_stricter_than_the_net_force() {
     let one_level = [COARSE, "analysis.start=1.5", "analysis.max_factor=1.501", "run.max_steps=40000"];
@@ -330,14 +331,16 @@ fn equilibrium_at_rest_is_stricter_than_the_net_force() {
     let tol = 1e-4;
     let (net, mut solver) = level("numerics.equilibrium_at_rest=false");
     assert!(net.converged && net.unbalanced_force_ratio < tol, "{net:?}");
-    assert!(net.unbalanced_force_ratio_at_rest > 3.0 * tol, "at rest {:e}", net.unbalanced_force_ratio_at_rest);
+    assert!(net.unbalanced_force_ratio_at_rest > 1.5 * tol, "{net:?}");
+    assert!(net.unbalanced_force_ratio_at_rest_particles > 3.0 * net.unbalanced_force_ratio_at_rest, "{net:?}");
     let (rest, _) = level("numerics.equilibrium_at_rest=true");
     assert!(rest.converged && rest.unbalanced_force_ratio_at_rest < tol, "{rest:?}");
-    assert!(rest.steps > 3 * net.steps, "{} steps at rest against {}", rest.steps, net.steps);
+    assert!(rest.unbalanced_force_ratio_at_rest_particles > tol, "{rest:?}");
+    assert!(rest.steps > net.steps + net.steps / 2, "{} steps at rest against {}", rest.steps, net.steps);
 
     let mut untouched = solver.clone();
-    let asked = solver.unbalanced_force_ratio_at_rest();
-    assert!(asked > 0.0);
+    let asked = solver.unbalanced_force_at_rest();
+    assert!(asked.field > 0.0 && asked.particles > asked.field);
     for _ in 0..50 {
         solver.advance().unwrap();
         untouched.advance().unwrap();
