@@ -100,7 +100,8 @@ pub fn relax_while(
             // Both the forces and the motion must have died out: under adaptive damping a
             // creeping plastic body has a small damping coefficient and so a small
             // unbalanced force while it still moves.
-            if ratio < tol && solver.body_kinetic_energy() < tol * solver.strain_energy() && at_rest(solver, &mut ratio) {
+            if ratio < tol && solver.body_kinetic_energy() < tol * solver.strain_energy() && at_rest(solver, &mut ratio)
+            {
                 on_output(solver);
                 return RelaxOutcome { converged: true, steps: k, ratio, divergence: None };
             }
