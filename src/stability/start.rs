@@ -19,12 +19,24 @@
 //!   shed. That is the same correction the old sudden load step needed, without the
 //!   dynamic overshoot on top.
 //!
-//! Velocities start at zero: the level starts from the scaled *static* state, so that
-//! its verdict does not carry the previous level's damping history. (A converged state
-//! still has the small velocities at which the damping and the artificial viscosity
-//! balance its last residual; scaling them instead of zeroing them halves the steps of
-//! elastic levels, 7,910 against 15,310 on the paper's simple slope, but moved the
-//! coarse flat c–φ slope's F_g by 5%, from 4.0 to 4.2.)
+//! **The body's motion starts at zero, its zero-energy modes do not.** A converged
+//! state still moves a little: the artificial viscosity, which the equilibrium test
+//! counts, holds part of its load (README "What converged means"). Most of that motion
+//! is the zero-energy (checkerboard) modes of particle integration, which carry no
+//! load and creep at a speed the viscosity sets. Each solid velocity is split into its
+//! kernel average over the solid neighbours (the body's motion: a mechanism's momentum)
+//! and the rest (those modes). The average starts at zero, so the level starts from
+//! the scaled *static* state of the body and its verdict does not carry the previous
+//! level's motion; the rest is scaled by r like the forces that drive it, so that the
+//! modes go on creeping as they were instead of being released to ring again and be
+//! damped back over a thousand steps. Measured 2026-12-22 against zeroing every
+//! velocity (one thread, the shipped studies, same SF in all four): condition A2
+//! replicate 0 at 6 m 15,420 → 7,340 level steps (elastic levels 1,000–2,800 → 80–400),
+//! the paper's simple slope 75,050 → 40,190 (its levels near the SF no longer run into
+//! `run.max_steps`), the vertical cut at 20 per height 33,750 → 32,110, the flat c–φ
+//! slope 21,670 → 21,820. (Scaling the whole velocity instead halved the simple slope's
+//! elastic levels too but moved the coarse flat c–φ slope's F_g by 5%, from 4.0 to 4.2:
+//! it carried the mechanism's momentum into the next level.)
 //!
 //! The joint contact's shear springs (physics::joint_contact) are part of the stress
 //! state and are scaled alike: left at F_old they would hold the scaled body back by
@@ -46,15 +58,18 @@
 
 use crate::solver::Solver;
 use crate::sph::Kind;
+use crate::sph::reduce::map_particles;
 
 /// The scaled start moves no particle by more than this many spacings.
 pub const MAX_SHIFT: f64 = 0.1;
 
 /// Scales the solver's displacement (solids) and stress (solids and fixed walls, which
-/// carry their own stress) by `r` about the reference positions; solid velocities are
-/// zeroed; the joint shear history is scaled too. The caller then calls
-/// `Solver::state_changed` (neighbour lists, forces, time step).
+/// carry their own stress) by `r` about the reference positions; each solid velocity
+/// becomes r times its departure from its kernel average ([`rough_velocity`]); the
+/// joint shear history is scaled too. The caller then calls `Solver::state_changed`
+/// (neighbour lists, forces, time step).
 pub fn scale_state(solver: &mut Solver, r: f64) {
+    let rough = rough_velocity(solver);
     let eos = solver.model.eos;
     let max_shift = MAX_SHIFT * solver.model.dx;
     let p = &mut solver.model.particles;
@@ -70,8 +85,8 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
             let s = if shift > max_shift { 1.0 + (r - 1.0) * max_shift / shift } else { r };
             p.x[i] = p.x_ref[i] + s * ux;
             p.y[i] = p.y_ref[i] + s * uy;
-            p.vx[i] = 0.0;
-            p.vy[i] = 0.0;
+            p.vx[i] = r * rough[i][0];
+            p.vy[i] = r * rough[i][1];
         }
         p.rho[i] = p.rho0[i] + r * (p.rho[i] - p.rho0[i]);
         p.txx[i] *= r;
@@ -82,5 +97,76 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
     }
     if let Some(jc) = solver.model.joints.as_mut() {
         jc.scale_history(r);
+    }
+}
+
+/// Each solid particle's velocity less its Shepard average over its solid neighbours
+/// (itself included, weights m_j/ρ_j W_ij): the part of the motion that is not the
+/// body's, the zero-energy modes. Zero for walls. Gathered per particle in list order.
+pub fn rough_velocity(solver: &Solver) -> Vec<[f64; 2]> {
+    let p = &solver.model.particles;
+    let (kernel, nl) = (&solver.model.kernel, &solver.nl);
+    let support2 = kernel.support().powi(2);
+    map_particles(p.len(), |i| {
+        if p.kind[i] != Kind::Solid {
+            return [0.0; 2];
+        }
+        let w0 = kernel.w(0.0) * p.mass[i] / p.rho[i];
+        let (mut sum, mut weight) = ([w0 * p.vx[i], w0 * p.vy[i]], w0);
+        for &j in &nl.indices[nl.offsets[i]..nl.offsets[i + 1]] {
+            let j = j as usize;
+            let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
+            if p.kind[j] != Kind::Solid || r2 >= support2 {
+                continue;
+            }
+            let w = kernel.w(r2.sqrt()) * p.mass[j] / p.rho[j];
+            sum[0] += w * p.vx[j];
+            sum[1] += w * p.vy[j];
+            weight += w;
+        }
+        [p.vx[i] - sum[0] / weight, p.vy[i] - sum[1] / weight]
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A uniform velocity (the body moving) starts the level at rest; a checkerboard
+    /// (−1)^(i+j) on the lattice (a zero-energy mode) is kept, scaled by r, in the
+    /// plate's interior (more than a kernel support from its edges, where the pattern is
+    /// not balanced), to 1%.
+    #[test]
+    fn the_body_s_motion_starts_at_rest_and_a_checkerboard_goes_on() {
+        let study = crate::run::bench::plate_study(4_000);
+        let model = crate::scene::build(&study, 1).unwrap().model;
+        let mut solver = Solver::new(model);
+        let (dx, support) = (solver.model.dx, solver.model.kernel.support());
+        let p = &solver.model.particles;
+        let solid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
+        let range = |v: &[f64]| solid.iter().fold((f64::MAX, f64::MIN), |(a, b), &i| (a.min(v[i]), b.max(v[i])));
+        let ((x0, x1), (y0, y1)) = (range(&p.x_ref), range(&p.y_ref));
+        let inner = |i: usize| {
+            let (x, y) = (p.x_ref[i], p.y_ref[i]);
+            x - x0 > support && x1 - x > support && y - y0 > support && y1 - y > support
+        };
+        let interior: Vec<usize> = solid.iter().copied().filter(|&i| inner(i)).collect();
+        assert!(interior.len() > 500);
+        let sign: Vec<f64> = (0..p.len())
+            .map(|i| {
+                let (a, b) = (((p.x_ref[i] - x0) / dx).round() as i64, ((p.y_ref[i] - y0) / dx).round() as i64);
+                if (a + b).rem_euclid(2) == 0 { 1.0 } else { -1.0 }
+            })
+            .collect();
+        for &i in &solid {
+            solver.model.particles.vx[i] = 0.3 + 0.01 * sign[i];
+            solver.model.particles.vy[i] = -0.2;
+        }
+        scale_state(&mut solver, 1.5);
+        let p = &solver.model.particles;
+        for &i in &interior {
+            assert!((p.vx[i] - 1.5 * 0.01 * sign[i]).abs() < 1.5e-4, "vx {} at {i}", p.vx[i]);
+            assert!(p.vy[i].abs() < 1e-12, "vy {} at {i}", p.vy[i]);
+        }
     }
 }
