@@ -216,8 +216,11 @@ impl Solver {
     }
 
     /// Marks the current state as the start of a relaxation (adaptive damping measures
-    /// the lowest frequency from the displacement since here).
+    /// the lowest frequency from the displacement since here), damped as
+    /// `model.damping` now says (a stability analysis damps its elastic geostatic step
+    /// apart, `analysis.geostatic_damping`).
     pub fn begin_relaxation(&mut self) {
+        self.damper.policy = self.model.damping;
         let body = self.body_scale();
         self.damper.begin(&self.model.particles, &self.acc, body);
     }

@@ -288,6 +288,27 @@ fn geostatic_tolerance_applies_to_the_geostatic_step_only() {
     assert!(err.contains("analysis.geostatic_tolerance") && err.contains("out of range"), "{err}");
 }
 
+/// `analysis.geostatic_damping` damps the elastic geostatic step, and only it: kinetic
+/// (the default) relaxes the coarse cut in a fraction of the adaptive damping's steps
+/// (README "Cost of a safety factor": 2,020 against 10,800 at 10 per height), and the
+/// levels after it are damped by `numerics.damping` (adaptive here, whose coefficient
+/// is positive). Until 2026-12-22 the solver kept the damping it was built with, so the
+/// key did nothing and every geostatic step ran adaptive.
+#[test]
+fn geostatic_damping_damps_the_geostatic_step_only() {
+    let one_level = [COARSE, "analysis.start=2.0", "analysis.max_factor=2.001"];
+    let with = |extra: &[&str]| {
+        let sets: Vec<&str> = one_level.iter().chain(extra).copied().collect();
+        let r = run_study(CUT, &sets);
+        let damping = r.solver.damping_coefficient();
+        (r.stability.expect("a stability analysis").geostatic_steps, damping)
+    };
+    let (kinetic, level_damping) = with(&[]);
+    let (adaptive, _) = with(&["analysis.geostatic_damping=adaptive"]);
+    assert!(2 * kinetic < adaptive, "geostatic steps: kinetic {kinetic}, adaptive {adaptive}");
+    assert!(level_damping > 0.0, "the levels are damped adaptively, c = {level_damping}");
+}
+
 /// The viscous hourglass control carries no load where the spring does: at 10 per height
 /// the vertical cut's SF with `numerics.hourglass_viscosity: 0.1` is the plain cut's (the
 /// same bracket; 2.219 on 2026-12-21, in 2.4x the steps: the dashpot is left out of the
