@@ -30,8 +30,8 @@
 //! level's motion; the rest is scaled by r like the forces that drive it, so that the
 //! modes go on creeping as they were instead of being released to ring again and be
 //! damped back over a thousand steps. Measured 2026-12-22 against zeroing every
-//! velocity (one thread, the shipped studies, same SF in all four): condition A2
-//! replicate 0 at 6 m 15,420 → 7,340 level steps (elastic levels 1,000–2,800 → 80–400),
+//! velocity (one thread, the shipped studies, the geostatic step then adaptive, same SF
+//! in all four): condition A2 replicate 0 at 6 m 15,420 → 7,340 level steps (elastic levels 1,000–2,800 → 80–400),
 //! the paper's simple slope 75,050 → 40,190 (its levels near the SF no longer run into
 //! `run.max_steps`), the vertical cut at 20 per height 33,750 → 32,110, the flat c–φ
 //! slope 21,670 → 21,820. (Scaling the whole velocity instead halved the simple slope's
