@@ -68,6 +68,7 @@ pub const MAX_SHIFT: f64 = 0.1;
 /// becomes r times its departure from its kernel average ([`rough_velocity`]); the
 /// joint shear history is scaled too. The caller then calls `Solver::state_changed`
 /// (neighbour lists, forces, time step).
+#[allow(clippy::needless_range_loop)] // i indexes a dozen per-particle fields
 pub fn scale_state(solver: &mut Solver, r: f64) {
     let rough = rough_velocity(solver);
     let eos = solver.model.eos;
