@@ -19,7 +19,7 @@ use crate::physics::damping::{self, BodyScale, Damper};
 use crate::physics::fracture::PairMode;
 use crate::physics::{joint_contact, walls};
 use crate::sph::reduce::{self, for_each_particle, map_particles};
-use crate::sph::{Kind, NeighbourList, neighbours};
+use crate::sph::{Kind, NeighbourList, neighbours, shepard};
 use rayon::prelude::*;
 
 #[derive(Clone)]
@@ -322,25 +322,11 @@ impl Solver {
         let p = &self.model.particles;
         let debris = self.debris();
         let (kernel, acc, nl) = (&self.model.kernel, &self.acc, &self.nl);
-        let support2 = kernel.support().powi(2);
         let averaged = map_particles(p.len(), |i| {
             if p.kind[i] != Kind::Solid || debris[i] {
                 return [0.0; 2];
             }
-            let w0 = kernel.w(0.0) * p.mass[i] / p.rho[i];
-            let (mut sum, mut weight) = ([w0 * acc[i][0], w0 * acc[i][1]], w0);
-            for &j in &nl.indices[nl.offsets[i]..nl.offsets[i + 1]] {
-                let j = j as usize;
-                let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
-                if p.kind[j] != Kind::Solid || r2 >= support2 {
-                    continue;
-                }
-                let w = kernel.w(r2.sqrt()) * p.mass[j] / p.rho[j];
-                sum[0] += w * acc[j][0];
-                sum[1] += w * acc[j][1];
-                weight += w;
-            }
-            [sum[0] / weight, sum[1] / weight]
+            shepard::solid_average(p, kernel, nl, i, |j| acc[j])
         });
         let in_body = |i: usize| p.kind[i] == Kind::Solid && !debris[i];
         let num = reduce::sum(p.len(), |i| {

@@ -4,6 +4,7 @@ pub mod kernel;
 pub mod neighbours;
 pub mod particles;
 pub mod reduce;
+pub mod shepard;
 
 pub use kernel::Kernel;
 pub use neighbours::NeighbourList;

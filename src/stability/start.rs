@@ -59,6 +59,7 @@
 use crate::solver::Solver;
 use crate::sph::Kind;
 use crate::sph::reduce::map_particles;
+use crate::sph::shepard;
 
 /// The scaled start moves no particle by more than this many spacings.
 pub const MAX_SHIFT: f64 = 0.1;
@@ -107,25 +108,12 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
 pub fn rough_velocity(solver: &Solver) -> Vec<[f64; 2]> {
     let p = &solver.model.particles;
     let (kernel, nl) = (&solver.model.kernel, &solver.nl);
-    let support2 = kernel.support().powi(2);
     map_particles(p.len(), |i| {
         if p.kind[i] != Kind::Solid {
             return [0.0; 2];
         }
-        let w0 = kernel.w(0.0) * p.mass[i] / p.rho[i];
-        let (mut sum, mut weight) = ([w0 * p.vx[i], w0 * p.vy[i]], w0);
-        for &j in &nl.indices[nl.offsets[i]..nl.offsets[i + 1]] {
-            let j = j as usize;
-            let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
-            if p.kind[j] != Kind::Solid || r2 >= support2 {
-                continue;
-            }
-            let w = kernel.w(r2.sqrt()) * p.mass[j] / p.rho[j];
-            sum[0] += w * p.vx[j];
-            sum[1] += w * p.vy[j];
-            weight += w;
-        }
-        [p.vx[i] - sum[0] / weight, p.vy[i] - sum[1] / weight]
+        let mean = shepard::solid_average(p, kernel, nl, i, |j| [p.vx[j], p.vy[j]]);
+        [p.vx[i] - mean[0], p.vy[i] - mean[1]]
     })
 }
 
