@@ -81,6 +81,13 @@ impl RunResult {
             "sf_high": self.stability.as_ref().and_then(|s| s.sf_high),
             "geostatic_steps": self.stability.as_ref().map(|s| s.geostatic_steps),
             "geostatic_seconds": self.stability.as_ref().map(|s| s.geostatic_seconds),
+            // The elastic geostatic step is damped apart (`analysis.geostatic_damping`);
+            // `active_effects` names the levels' damping.
+            "geostatic_damping": self
+                .stability
+                .as_ref()
+                .and(study.analysis.as_ref())
+                .and_then(|a| crate::physics::damping::effect_name(a.geostatic_damping)),
             "cracks_tensile": counts.0,
             "cracks_shear": counts.1,
             "cracks_total": counts.0 + counts.1,

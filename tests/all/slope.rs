@@ -307,6 +307,13 @@ fn geostatic_damping_damps_the_geostatic_step_only() {
     let (adaptive, _) = with(&["analysis.geostatic_damping=adaptive"]);
     assert!(2 * kinetic < adaptive, "geostatic steps: kinetic {kinetic}, adaptive {adaptive}");
     assert!(level_damping > 0.0, "the levels are damped adaptively, c = {level_damping}");
+
+    // summary.json says which damping the geostatic step had.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sets = [COARSE.to_string(), "analysis.max_factor=1.001".to_string()];
+    let study = expand(&load_study(&root.join(CUT), &sets).unwrap()).unwrap().remove(0).study;
+    let r = iksph::run::execute(&study, 1).unwrap();
+    assert_eq!(r.summary(&study)["geostatic_damping"], "damping_kinetic");
 }
 
 /// The viscous hourglass control carries no load where the spring does: at 10 per height
