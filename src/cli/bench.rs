@@ -32,11 +32,17 @@ pub struct BenchArgs {
     /// shipped section are a spacing of about 1.07 m; the shipped sweeps use 6 m.
     #[arg(long, value_name = "SPACING")]
     pub slope: Option<f64>,
+    /// With `--slope`: relax the slope to its elastic geostatic state first (timed and
+    /// reported: at 1.07 m about half an hour on 2 threads), then time the first judged
+    /// level's steps from that state with the failure bound of the block average and
+    /// without it (from rest nothing is stressed, so the bound would skip everyone).
+    #[arg(long, requires = "slope")]
+    pub relaxed: bool,
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     if let Some(spacing) = args.slope {
-        return bench_slope(spacing, args.steps, args.threads);
+        return bench_slope(spacing, args.steps, args.threads, args.relaxed);
     }
     let pool = super::thread_pool(args.threads)?;
     let ours = pool.install(|| crate::run::bench::plate(args.particles, args.steps))?;
@@ -62,11 +68,17 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// The slope on one thread and on `threads`, in one run, with the speed-up.
-fn bench_slope(spacing: f64, steps: u64, threads: usize) -> anyhow::Result<ExitCode> {
+fn bench_slope(spacing: f64, steps: u64, threads: usize, relaxed: bool) -> anyhow::Result<ExitCode> {
     anyhow::ensure!(
         spacing.is_finite() && (0.5..=50.0).contains(&spacing),
         "--slope: the spacing must be between 0.5 and 50 m (got {spacing})"
     );
+    if relaxed {
+        let (one, many) = (super::thread_pool(1)?, super::thread_pool(threads)?);
+        let report = crate::run::bench::slope_relaxed(spacing, steps, &one, &many)?;
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(ExitCode::SUCCESS);
+    }
     let one = super::thread_pool(1)?.install(|| crate::run::bench::slope(spacing, steps))?;
     let mut report = json!({ "slope_1_thread": one });
     let pool = super::thread_pool(threads)?;

@@ -9,13 +9,16 @@
 //! (their stress is extrapolated just before pass B), `joint_contact` (frictional
 //! contact of fissure faces and broken rock in place of the broken-pair contact; its
 //! shear history is updated once per step after the drift).
-//! Per particle: `eos`, `plasticity`, `fracture` (criteria, the ξ pair mode), `damping`.
+//! Per particle: `eos`, `plasticity`, `fracture` (criteria, the ξ pair mode), `damping`;
+//! `nonlocal_strength` (the criteria on an averaged stress) with `failure_bound` (which
+//! particles cannot fail, so need no average).
 
 pub mod artificial_stress;
 pub mod continuity;
 pub mod damping;
 pub mod energy;
 pub mod eos;
+pub mod failure_bound;
 pub mod fracture;
 pub mod hourglass;
 pub mod joint_contact;

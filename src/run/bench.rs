@@ -224,6 +224,76 @@ pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
     Ok(Value::Object(out))
 }
 
+/// Case A2 at `spacing` (as [`slope`], blocks form) relaxed first to its elastic
+/// geostatic state, as a search's level 0 (on `many` threads; its steps and time
+/// reported), then `steps` steps of the first judged level timed from copies of that
+/// state on `one` thread and on `many`: the block average with the failure bound
+/// (`physics::failure_bound`, as runs use it) and without, in the same run. From rest
+/// (as [`slope`] starts) nothing is stressed, so the bound would skip everyone.
+pub fn slope_relaxed(
+    spacing: f64,
+    steps: u64,
+    one: &rayon::ThreadPool,
+    many: &rayon::ThreadPool,
+) -> anyhow::Result<Value> {
+    const STUDY: &str = include_str!("../../studies/paper/condition_a.yaml");
+    let sets =
+        [format!("scene.spacing={spacing}"), "design=null".to_string(), "fissures.length.normal.mean=20.0".to_string()];
+    let loaded = crate::study::load_study_str(STUDY, "condition_a.yaml", &sets)?;
+    let spec = crate::study::expand(&loaded)?.remove(0);
+    let analysis = spec.study.analysis.clone().ok_or_else(|| anyhow::anyhow!("condition_a.yaml has no analysis"))?;
+    let started = Instant::now();
+    let mut relaxed = many.install(|| -> anyhow::Result<Solver> {
+        Ok(Solver::new(crate::scene::build(&spec.study, spec.seed)?.model))
+    })?;
+    let setup = started.elapsed().as_secs_f64();
+    let relaxing = Instant::now();
+    many.install(|| crate::stability::relax_geostatic(&mut relaxed, &analysis, spec.study.run.max_steps))
+        .map_err(|m| anyhow::anyhow!("the geostatic relaxation diverged: {m}"))?;
+    let geostatic = json!({
+        "steps": relaxed.step,
+        "seconds": relaxing.elapsed().as_secs_f64(),
+        "threads": many.current_num_threads(),
+    });
+    relaxed.state_changed();
+    relaxed.begin_relaxation();
+    let n = relaxed.model.particles.len();
+    let solid = relaxed.model.particles.count(crate::sph::Kind::Solid);
+    let mut out = serde_json::Map::new();
+    out.insert("particles".into(), json!(n));
+    out.insert("solid_particles".into(), json!(solid));
+    out.insert("spacing".into(), json!(spacing));
+    out.insert("setup_seconds".into(), json!(setup));
+    out.insert("geostatic".into(), geostatic);
+    out.insert("active_effects".into(), json!(relaxed.effects.names(&relaxed.model)));
+    let pools = if many.current_num_threads() == 1 { vec![one] } else { vec![one, many] };
+    for pool in pools {
+        let threads = pool.current_num_threads();
+        for bounded in [true, false] {
+            let mut solver = relaxed.clone();
+            if !bounded {
+                solver.average_without_bound();
+            }
+            let formed = solver.averages_formed;
+            let Timing { secs, cpu, .. } = pool.install(|| timed(&mut solver, steps))?;
+            let name = format!(
+                "{}_{threads}_thread{}",
+                if bounded { "bounded" } else { "unbounded" },
+                if threads == 1 { "" } else { "s" }
+            );
+            out.insert(
+                name,
+                json!({
+                    "seconds_per_step": secs / steps as f64,
+                    "cpu_seconds_per_step": cpu.map(|c| c / steps as f64),
+                    "averages_per_step": (solver.averages_formed - formed) as f64 / steps as f64,
+                }),
+            );
+        }
+    }
+    Ok(Value::Object(out))
+}
+
 /// What the timed steps cost: wall and CPU seconds, pair visits, neighbour rebuilds.
 struct Timing {
     secs: f64,

@@ -132,8 +132,14 @@ fn held_strength(model: &Model, i: usize) -> Option<DruckerPrager> {
 /// Eq. 8–9 for particle i's (reduced) strength on `stress` (its own, or averaged).
 #[inline]
 pub fn brittle_failure(model: &Model, i: usize, stress: [f64; 4]) -> Option<Failure> {
+    fracture::criterion(stress, &brittle_strength(model, i))
+}
+
+/// Particle i's strength in Eq. 8–9 under the model's strength-reduction factor.
+#[inline]
+pub fn brittle_strength(model: &Model, i: usize) -> Strength {
     let (c, phi, _, st) = reduced(&model.particles, i, model.strength_factor);
-    fracture::criterion(stress, &Strength { tensile: st, cohesion: c, friction: phi })
+    Strength { tensile: st, cohesion: c, friction: phi }
 }
 
 /// Marks particle i as failed: ξ = 0 and no deviator (Eq. 6), or, under `fracture.damaged:

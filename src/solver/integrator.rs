@@ -53,6 +53,8 @@ pub struct Solver {
     damper: Damper,
     /// Neighbour pairs visited so far (both passes), for the cost figures.
     pub pair_visits: u64,
+    /// Nonlocal averages formed so far (the rest were bounded away), for the cost figures.
+    pub averages_formed: u64,
     dt_first: f64,
 }
 
@@ -130,6 +132,7 @@ impl Solver {
             sound_speed,
             damper: Damper::new(model_damping),
             pair_visits: 0,
+            averages_formed: 0,
             dt_first: 0.0,
         };
         solver.evaluate_forces();
@@ -141,6 +144,14 @@ impl Solver {
     /// Pairs in the nonlocal strength's averaging list (0 without one).
     pub fn averaging_pairs(&self) -> usize {
         self.nonlocal.as_ref().map_or(0, |n| n.pairs())
+    }
+
+    /// Averages every particle over blocks even where the bound shows it cannot fail
+    /// (`physics::failure_bound`): the same verdicts at the cost of before, for the bench.
+    pub fn average_without_bound(&mut self) {
+        if let Some(n) = &mut self.nonlocal {
+            n.bounded = false;
+        }
     }
 
     fn stable_dt(&self) -> f64 {
@@ -529,7 +540,9 @@ impl Solver {
             }
         }
         if let Some(n) = &self.nonlocal {
-            failed.extend(n.failures(&self.model));
+            let (found, formed) = n.failures(&self.model);
+            failed.extend(found);
+            self.averages_formed += formed;
         }
         for (i, f) in failed {
             constitutive::mark_failed(&mut self.model, i, f, time, factor);

@@ -6,6 +6,7 @@ pub mod compiled;
 pub mod constitutive;
 pub mod cuts;
 pub mod effects;
+pub mod failure_screen;
 pub mod history;
 pub mod integrator;
 pub mod model;

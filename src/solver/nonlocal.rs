@@ -7,8 +7,12 @@
 //! spacings where the exact one visits π(R/dx)² neighbours per particle (about 1,500 at
 //! the paper's resolution, most of a step: `iksph bench --slope`). Either exists only
 //! when `fracture.nonlocal_length` is given and is rebuilt whenever the kernel's list is
-//! (same skin, so it stays complete between rebuilds).
+//! (same skin, so it stays complete between rebuilds). In either form a particle whose
+//! neighbourhood's stress peaks are below its strength is not averaged at all: it cannot
+//! fail (`physics::failure_bound`, `solver::failure_screen`; the same verdicts, bit for
+//! bit).
 
+use super::failure_screen::{FailureScreen, grid_groups};
 use super::nonlocal_blocks::Blocks;
 use super::{Model, constitutive, cuts};
 use crate::physics::fracture::Failure;
@@ -20,6 +24,9 @@ use rayon::prelude::*;
 pub struct NonlocalNeighbours {
     pub radius: f64,
     averaging: Averaging,
+    /// Whether the blocks' bound skips the particles that cannot fail (always, but for
+    /// `iksph bench --slope --relaxed`, which times the averaging without it).
+    pub bounded: bool,
 }
 
 #[derive(Clone)]
@@ -28,6 +35,8 @@ enum Averaging {
     Exact {
         list: NeighbourList,
         near_fissures: Vec<Vec<u32>>,
+        /// Groups of particles whose stress peaks bound their members' averages.
+        screen: FailureScreen,
     },
     Blocks(Blocks),
 }
@@ -36,6 +45,14 @@ enum Averaging {
 /// rock with a weak plane (ξ = 1).
 fn takes_part(p: &Particles, i: usize) -> bool {
     p.kind[i] == Kind::Solid && (p.state[i] == State::Intact || (p.state[i] == State::Fissure && p.xi[i] == 1.0))
+}
+
+/// The exact average's screen: the solid particles in squares of about R/2 (at least
+/// 2 × 2 spacings: smaller ones would cost as much as the averages they save),
+/// gathering the groups of their averaging neighbours.
+fn exact_screen(p: &Particles, list: &NeighbourList, radius: f64, dx: f64) -> FailureScreen {
+    let size = ((radius / (2.0 * dx)).round() as usize).max(2);
+    FailureScreen::over(grid_groups(p, dx, size, |i| p.kind[i] == Kind::Solid), list)
 }
 
 impl NonlocalNeighbours {
@@ -55,6 +72,7 @@ impl NonlocalNeighbours {
                     radius,
                     skin,
                 )),
+                bounded: true,
             });
         }
         let p = &model.particles;
@@ -62,18 +80,20 @@ impl NonlocalNeighbours {
         let near_fissures =
             if model.fissures.is_empty() { Vec::new() } else { cuts::near_fissures(p, &model.fissures, list.radius) };
         hide(&mut list, model, &near_fissures);
-        Some(NonlocalNeighbours { radius, averaging: Averaging::Exact { list, near_fissures } })
+        let screen = exact_screen(p, &list, radius, model.dx);
+        Some(NonlocalNeighbours { radius, averaging: Averaging::Exact { list, near_fissures, screen }, bounded: true })
     }
 
     /// Rebuilds at the current positions (called when the kernel's list rebuilds).
     pub fn rebuild(&mut self, model: &Model) {
         match &mut self.averaging {
-            Averaging::Exact { list, near_fissures } => {
+            Averaging::Exact { list, near_fissures, screen } => {
                 let p = &model.particles;
                 let builds = list.builds;
                 *list = NeighbourList::build(&p.x, &p.y, self.radius, list.skin);
                 list.builds = builds + 1;
                 hide(list, model, near_fissures);
+                *screen = exact_screen(p, list, self.radius, model.dx);
             }
             Averaging::Blocks(blocks) => blocks.rebuild(&model.particles, &model.fissures),
         }
@@ -89,16 +109,18 @@ impl NonlocalNeighbours {
     }
 
     /// Intact solid particles whose averaged stress meets Eq. 8 or 9 at their (reduced)
-    /// strength, in index order. Judged on the state after the step's update, before
-    /// any of this step's failures is applied (as the local criterion is).
-    pub fn failures(&self, model: &Model) -> Vec<(usize, Failure)> {
+    /// strength, in index order, and how many averages were formed to find them.
+    /// Judged on the state after the step's update, before any of this step's failures
+    /// is applied (as the local criterion is).
+    pub fn failures(&self, model: &Model) -> (Vec<(usize, Failure)>, u64) {
         if !model.material_limits {
-            return Vec::new();
+            return (Vec::new(), 0);
         }
         let p = &model.particles;
         let n = p.len();
-        let found: Vec<Option<Failure>> = match &self.averaging {
-            Averaging::Exact { list, .. } => {
+        // Per particle: whether its average was formed, and its verdict.
+        let found: Vec<(bool, Option<Failure>)> = match &self.averaging {
+            Averaging::Exact { list, screen, .. } => {
                 let samples: Vec<Sample> = (0..n)
                     .into_par_iter()
                     .map(|i| {
@@ -106,30 +128,44 @@ impl NonlocalNeighbours {
                         Sample { x: p.x[i], y: p.y[i], volume, stress: p.stress(i) }
                     })
                     .collect();
+                let bounds = screen.bounds(p, |i| takes_part(p, i));
                 (0..n)
                     .into_par_iter()
                     .map(|i| {
-                        let s = nonlocal_strength::averaged_stress(i, list.of(i), &samples, self.radius)?;
-                        constitutive::brittle_failure(model, i, s)
+                        // Most of a slope is far from failure: no average needed there.
+                        if !takes_part(p, i)
+                            || self.bounded && !screen.may_fail(&bounds, i, &constitutive::brittle_strength(model, i))
+                        {
+                            return (false, None);
+                        }
+                        let s = nonlocal_strength::averaged_stress(i, list.of(i), &samples, self.radius);
+                        (true, s.and_then(|s| constitutive::brittle_failure(model, i, s)))
                     })
                     .collect()
             }
             Averaging::Blocks(blocks) => {
                 let samples = blocks.samples(p, |i| takes_part(p, i));
+                let bounds = blocks.screen.bounds(p, |i| takes_part(p, i));
                 (0..n)
                     .into_par_iter()
                     .map(|i| {
                         if !takes_part(p, i) {
-                            return None;
+                            return (false, None);
+                        }
+                        if self.bounded
+                            && !blocks.screen.may_fail(&bounds, i, &constitutive::brittle_strength(model, i))
+                        {
+                            return (false, None);
                         }
                         let s =
-                            nonlocal_strength::block_average(p.x[i], p.y[i], blocks.seen.of(i), &samples, self.radius)?;
-                        constitutive::brittle_failure(model, i, s)
+                            nonlocal_strength::block_average(p.x[i], p.y[i], blocks.seen.of(i), &samples, self.radius);
+                        (true, s.and_then(|s| constitutive::brittle_failure(model, i, s)))
                     })
                     .collect()
             }
         };
-        found.into_iter().enumerate().filter_map(|(i, f)| f.map(|f| (i, f))).collect()
+        let formed = found.iter().filter(|(formed, _)| *formed).count() as u64;
+        (found.into_iter().enumerate().filter_map(|(i, (_, f))| f.map(|f| (i, f))).collect(), formed)
     }
 }
 

@@ -22,6 +22,7 @@
 //! used instead; s is `fracture.nonlocal_block`, by default ⌊R/(6 dx)⌋, so that
 //! every disc holds at least ~100 samples.
 
+use super::failure_screen::FailureScreen;
 use crate::physics::nonlocal_strength::{self, Sample};
 use crate::random::fissures::{Fissure, segment_crosses};
 use crate::sph::{Kind, NeighbourList, Particles};
@@ -37,6 +38,9 @@ pub struct Blocks {
     ref_y: Vec<f64>,
     /// Per particle, the blocks it averages over (within reach, visible), increasing.
     pub seen: NeighbourList,
+    /// The blocks as groups of the failure bound, each gathering the blocks its
+    /// members see (`solver::failure_screen`).
+    pub screen: FailureScreen,
     /// How far a block's centroid may be and still count: R plus the distance a
     /// centroid can move between rebuilds (its members' movement and a shift within
     /// the block as members stop taking part).
@@ -83,6 +87,7 @@ impl Blocks {
             ref_x: Vec::new(),
             ref_y: Vec::new(),
             seen: NeighbourList::from_rows(Vec::new()),
+            screen: FailureScreen::new(NeighbourList::from_rows(Vec::new()), 0, |_, _| Vec::new()),
             reach,
         };
         (blocks.ref_x, blocks.ref_y) = blocks.centroids(&p.x_ref, &p.y_ref);
@@ -114,6 +119,7 @@ impl Blocks {
             })
             .collect();
         self.seen = NeighbourList::from_rows(rows);
+        self.screen = FailureScreen::new(self.members.clone(), p.len(), |i, _| self.seen.of(i).to_vec());
     }
 
     /// Each block's sample from the particles that take part (a block with none has
@@ -233,6 +239,32 @@ mod tests {
         assert!(worst < 0.02, "worst relative error {worst}");
         // 1/9 of the samples, give or take the singletons along the crack.
         assert!(blocks.count() < p.len() / 6, "{} blocks", blocks.count());
+    }
+
+    /// The blocks' bound stops the particles far from the crack tip and lets through
+    /// every particle whose average fails: the same verdicts as averaging everyone.
+    #[test]
+    fn the_bound_skips_only_particles_that_cannot_fail() {
+        use crate::physics::fracture::{Strength, criterion};
+        let (p, fissures) = cracked_lattice();
+        let radius = 10.0;
+        let blocks = Blocks::of(&p, &fissures, 1.0, 3, radius, 0.25);
+        let samples = blocks.samples(&p, |_| true);
+        let bounds = blocks.screen.bounds(&p, |_| true);
+        let strength = Strength { tensile: 0.12, cohesion: 0.15, friction: 30f64.to_radians() };
+        let (mut failing, mut skipped) = (0, 0);
+        for i in 0..p.len() {
+            let s = nonlocal_strength::block_average(p.x[i], p.y[i], blocks.seen.of(i), &samples, radius).unwrap();
+            let admitted = blocks.screen.may_fail(&bounds, i, &strength);
+            if criterion(s, &strength).is_some() {
+                failing += 1;
+                assert!(admitted, "particle {i} at ({}, {}) fails but was skipped", p.x[i], p.y[i]);
+            } else if !admitted {
+                skipped += 1;
+            }
+        }
+        assert!(failing > 20, "{failing} failing");
+        assert!(skipped > p.len() / 2, "only {skipped} of {} skipped", p.len());
     }
 
     /// A particle that stops taking part leaves its block's sums, not the others'.

@@ -10,4 +10,4 @@ pub mod settings;
 pub mod start;
 
 pub use progress::{LevelObserver, SearchProgress, Watch};
-pub use search::{FactorKind, Level, StabilityResult, search, search_observed};
+pub use search::{FactorKind, Level, StabilityResult, relax_geostatic, search, search_observed};

@@ -16,7 +16,7 @@
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, StopReason, Verdict};
-use super::progress::{LevelObserver, Tracker, Watch};
+use super::progress::{LevelObserver, SearchProgress, Tracker, Watch};
 use super::settings::{Analysis, LevelStart};
 use super::start;
 use crate::solver::constitutive::Constitutive;
@@ -235,6 +235,48 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     (lvl, verdict, outcome.divergence.map(|d| d.message))
 }
 
+/// The elastic geostatic state under the starting factor (level 0 of the search):
+/// relaxed with the material limits off and `analysis.geostatic_damping`, which are then
+/// put back; `criterion` learns the elastic crest displacement. Some(message) if the
+/// relaxation diverged.
+fn geostatic(solver: &mut Solver, analysis: &Analysis, criterion: &mut Criterion, tracker: &Tracker) -> Option<String> {
+    // Geostatic: the in-situ stress under the starting factor, elastically (so that the
+    // sudden application of gravity, whose dynamic overshoot would double the stress,
+    // breaks nothing); then the material limits are switched on and the same factor is
+    // the first level judged.
+    // Kinetic damping (`analysis.geostatic_damping`) relaxes an elastic body about five
+    // times faster than the adaptive damping, which overdamps its slow modes.
+    solver.model.material_limits = false;
+    let level_damping = std::mem::replace(&mut solver.model.damping, analysis.geostatic_damping);
+    let level_tolerance = solver.model.equilibrium_tolerance;
+    solver.model.equilibrium_tolerance = analysis.geostatic_tolerance.unwrap_or(level_tolerance);
+    let (_, _, diverged) = level(solver, analysis.start, criterion, tracker);
+    solver.model.damping = level_damping;
+    solver.model.equilibrium_tolerance = level_tolerance;
+    solver.model.material_limits = true;
+    if !solver.model.monitors.is_empty() {
+        criterion.elastic = Some((solver.monitor_displacement(0), solver.model.gravity_factor));
+    }
+    diverged
+}
+
+/// The state a search's first judged level starts from: the elastic geostatic
+/// relaxation alone, with the limits then on (`iksph bench --slope --relaxed` times the
+/// steps after it). Err(message) if it diverged.
+pub fn relax_geostatic(solver: &mut Solver, analysis: &Analysis, max_steps: u64) -> Result<(), String> {
+    let mut criterion = Criterion {
+        kind: FactorKind::Gravity,
+        elastic: None,
+        threshold: f64::INFINITY,
+        creep: f64::INFINITY,
+        scaled_start: false,
+        max_steps,
+    };
+    let quiet = |_: &SearchProgress| {};
+    let tracker = Tracker::observed(&quiet, None);
+    geostatic(solver, analysis, &mut criterion, &tracker).map_or(Ok(()), Err)
+}
+
 /// Runs the search. On return `solver` holds the first failed state (the failure
 /// mechanism) when there is one, else the last stable state.
 ///
@@ -271,23 +313,7 @@ pub fn search_observed(
         scaled_start: analysis.level_start == LevelStart::Scaled,
         max_steps,
     };
-    // Geostatic: the in-situ stress under the starting factor, elastically (so that the
-    // sudden application of gravity, whose dynamic overshoot would double the stress,
-    // breaks nothing); then the material limits are switched on and the same factor is
-    // the first level judged.
-    // Kinetic damping (`analysis.geostatic_damping`) relaxes an elastic body about five
-    // times faster than the adaptive damping, which overdamps its slow modes.
-    solver.model.material_limits = false;
-    let level_damping = std::mem::replace(&mut solver.model.damping, analysis.geostatic_damping);
-    let level_tolerance = solver.model.equilibrium_tolerance;
-    solver.model.equilibrium_tolerance = analysis.geostatic_tolerance.unwrap_or(level_tolerance);
-    let (_, _, diverged) = level(solver, analysis.start, &criterion, &tracker);
-    solver.model.damping = level_damping;
-    solver.model.equilibrium_tolerance = level_tolerance;
-    solver.model.material_limits = true;
-    if !solver.model.monitors.is_empty() {
-        criterion.elastic = Some((solver.monitor_displacement(0), solver.model.gravity_factor));
-    }
+    let diverged = geostatic(solver, analysis, &mut criterion, &tracker);
     let geostatic_steps = solver.step;
     let geostatic_seconds = started.elapsed().as_secs_f64();
     let (first, verdict, diverged_first) = match diverged {

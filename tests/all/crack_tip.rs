@@ -98,3 +98,53 @@ fn blocks_break_the_cracked_plate_like_the_exact_average() {
     let e = iksph::study::load_study(&root.join(PLATE), &sets).expect_err("refused").to_string();
     assert!(e.contains("fracture.nonlocal_block = 0 is out of range"), "{e}");
 }
+
+/// The failure bound of the nonlocal average (`physics::failure_bound`,
+/// `solver::failure_screen`) changes nothing but the cost: the cracked plate pulled past
+/// its first cracks with the bound and without it has the same bits at every step, in
+/// the exact form (the shipped ℓ = 2 mm) and over blocks (ℓ = 6 mm, 2 × 2 blocks),
+/// while the bound forms fewer than half the averages (most of the plate is far from σt).
+#[test]
+fn the_failure_bound_changes_nothing_but_the_cost() {
+    let exact: &[&str] = &[];
+    for sets in [exact, &["fracture.nonlocal_length=0.006", "fracture.nonlocal_block=2"]] {
+        let (with, without) = bounded_and_unbounded(sets);
+        assert!(with > 0 && 2 * with < without, "{sets:?}: {with} averages formed with the bound, {without} without");
+    }
+}
+
+/// The averages formed with and without the bound over the same steps, after checking
+/// that both runs agree bit for bit.
+fn bounded_and_unbounded(sets: &[&str]) -> (u64, u64) {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let loaded = iksph::study::load_study(&root.join(PLATE), &sets).expect("plate study");
+    let spec = iksph::study::expand(&loaded).expect("expands").remove(0);
+    let solver = |bounded: bool| {
+        let mut s = iksph::solver::Solver::new(iksph::scene::build(&spec.study, spec.seed).expect("scene").model);
+        if !bounded {
+            s.average_without_bound();
+        }
+        s
+    };
+    let (mut bounded, mut unbounded) = (solver(true), solver(false));
+    let mut cracked_at = None;
+    for step in 0..40_000u64 {
+        bounded.advance().expect("bounded run");
+        unbounded.advance().expect("unbounded run");
+        let (a, b) = (&bounded.model.particles, &unbounded.model.particles);
+        assert!(
+            a.state == b.state && a.x == b.x && a.txx == b.txx && a.p == b.p,
+            "{sets:?}, step {step}: the runs differ"
+        );
+        let (tensile, shear, _) = iksph::run::crack_counts(a);
+        if cracked_at.is_none() && tensile + shear > 0 {
+            cracked_at = Some(step);
+        }
+        if cracked_at.is_some_and(|c| step > c + 300) {
+            break;
+        }
+    }
+    assert!(cracked_at.is_some(), "{sets:?}: the plate never cracked");
+    (bounded.averages_formed, unbounded.averages_formed)
+}
