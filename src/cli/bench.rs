@@ -33,9 +33,10 @@ pub struct BenchArgs {
     #[arg(long, value_name = "SPACING")]
     pub slope: Option<f64>,
     /// With `--slope`: relax the slope to its elastic geostatic state first (timed and
-    /// reported: at 1.07 m about half an hour on 2 threads), then time the first judged
-    /// level's steps from that state with the failure bound of the block average and
-    /// without it (from rest nothing is stressed, so the bound would skip everyone).
+    /// reported: at 1.07 m 7,720 steps, 13 minutes on 2 threads), then time the first
+    /// judged level's steps from that state with the failure bound of the nonlocal
+    /// average and without it (from rest nothing is stressed, so the bound would skip
+    /// everyone).
     #[arg(long, requires = "slope")]
     pub relaxed: bool,
 }

@@ -266,6 +266,7 @@ pub fn slope_relaxed(
     out.insert("setup_seconds".into(), json!(setup));
     out.insert("geostatic".into(), geostatic);
     out.insert("active_effects".into(), json!(relaxed.effects.names(&relaxed.model)));
+    // One pool of one thread each way is timed once.
     let pools = if many.current_num_threads() == 1 { vec![one] } else { vec![one, many] };
     for pool in pools {
         let threads = pool.current_num_threads();
@@ -332,4 +333,24 @@ fn process_cpu_seconds() -> Option<f64> {
     let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
     // USER_HZ, 100 on Linux.
     Some(ticks / 100.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The relaxed slope bench at a coarse spacing: the geostatic state is reached, and
+    /// from it the bound forms fewer averages than there are solid particles while the
+    /// unbounded form averages every one (the same state, the same steps).
+    #[test]
+    fn the_relaxed_slope_bench_times_the_bound_against_none() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let r = slope_relaxed(8.0, 20, &pool, &pool).expect("bench");
+        assert!(r["geostatic"]["steps"].as_u64().unwrap() > 100, "{}", r["geostatic"]);
+        let solid = r["solid_particles"].as_f64().unwrap();
+        let per_step = |k: &str| r[k]["averages_per_step"].as_f64().unwrap();
+        assert_eq!(per_step("unbounded_1_thread"), solid);
+        assert!(per_step("bounded_1_thread") < 0.5 * solid, "{}", r["bounded_1_thread"]);
+        assert!(r.get("bounded_2_threads").is_none());
+    }
 }
