@@ -92,11 +92,6 @@ impl FailureScreen {
             _ => false,
         }
     }
-
-    /// Particle i's group (None for a particle in none).
-    pub fn group(&self, i: usize) -> Option<usize> {
-        self.owner.get(i).copied().filter(|&g| g != u32::MAX).map(|g| g as usize)
-    }
 }
 
 /// Groups of about `size` × `size` lattice spacings `dx` over the particles `which`

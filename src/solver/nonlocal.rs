@@ -108,6 +108,18 @@ impl NonlocalNeighbours {
         }
     }
 
+    /// Whether particle i's average must be formed: it takes part and, with the bound
+    /// on, its neighbourhood's stress peaks reach its strength (most of a slope is far
+    /// from failure: no average needed there). The peaks are found only when bounded.
+    fn needs_average<'a>(&self, model: &'a Model, screen: &'a FailureScreen) -> impl Fn(usize) -> bool + Sync + 'a {
+        let p = &model.particles;
+        let bounds = if self.bounded { Some(screen.bounds(p, |i| takes_part(p, i))) } else { None };
+        move |i| {
+            takes_part(p, i)
+                && bounds.as_ref().is_none_or(|b| screen.may_fail(b, i, &constitutive::brittle_strength(model, i)))
+        }
+    }
+
     /// Intact solid particles whose averaged stress meets Eq. 8 or 9 at their (reduced)
     /// strength, in index order, and how many averages were formed to find them.
     /// Judged on the state after the step's update, before any of this step's failures
@@ -128,14 +140,11 @@ impl NonlocalNeighbours {
                         Sample { x: p.x[i], y: p.y[i], volume, stress: p.stress(i) }
                     })
                     .collect();
-                let bounds = screen.bounds(p, |i| takes_part(p, i));
+                let needs_average = self.needs_average(model, screen);
                 (0..n)
                     .into_par_iter()
                     .map(|i| {
-                        // Most of a slope is far from failure: no average needed there.
-                        if !takes_part(p, i)
-                            || self.bounded && !screen.may_fail(&bounds, i, &constitutive::brittle_strength(model, i))
-                        {
+                        if !needs_average(i) {
                             return (false, None);
                         }
                         let s = nonlocal_strength::averaged_stress(i, list.of(i), &samples, self.radius);
@@ -145,16 +154,11 @@ impl NonlocalNeighbours {
             }
             Averaging::Blocks(blocks) => {
                 let samples = blocks.samples(p, |i| takes_part(p, i));
-                let bounds = blocks.screen.bounds(p, |i| takes_part(p, i));
+                let needs_average = self.needs_average(model, &blocks.screen);
                 (0..n)
                     .into_par_iter()
                     .map(|i| {
-                        if !takes_part(p, i) {
-                            return (false, None);
-                        }
-                        if self.bounded
-                            && !blocks.screen.may_fail(&bounds, i, &constitutive::brittle_strength(model, i))
-                        {
+                        if !needs_average(i) {
                             return (false, None);
                         }
                         let s =
