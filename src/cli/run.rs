@@ -58,7 +58,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::from(2));
     };
     if !args.quiet {
-        for note in resolution_notes(&specs).into_iter().chain(hourglass_notes(&specs)) {
+        for note in
+            resolution_notes(&specs).into_iter().chain(hourglass_notes(&specs)).chain(level_ground_notes(&specs))
+        {
             eprintln!("{note}");
         }
     }
@@ -130,8 +132,8 @@ pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
         notes.push(format!(
             "note: scene.spacing = {} m gives {per_height:.0} particles per slope height (H = {height} m); \
              the safety factor still moves with the spacing there: the vertical cut's is +22% / +15% / \
-             +9% off its reference at 5 / 10 / 20 per height, and it falls on with refinement (−1% at 40, \
-             −6% to −9% at 80: it does not converge; README, \"What accuracy costs\"); scene.spacing ≤ \
+             +9% off its reference at 5 / 10 / 20 per height (ν = 0.3; at ν = 0.45 +17% / +8% at 10 / 20 \
+             and +4.6% at 40; README, \"What accuracy costs\"); scene.spacing ≤ \
              {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
             slope.spacing,
             height / RECOMMENDED_PER_HEIGHT
@@ -159,6 +161,51 @@ pub fn hourglass_notes(specs: &[RunSpec]) -> Vec<String> {
              elastic past the yield surface and strengthen the body; they raised the vertical cut's \
              safety factor at 20 per height by 5% / 10% / 19% at hourglass = 0.05 / 0.2 / 1.25 (README, \
              \"What accuracy costs\"); 0 switches them off"
+        ));
+    }
+    notes
+}
+
+/// A note for every distinct Mohr–Coulomb slope whose level ground (the far field behind
+/// the crest, at the scene's deepest point) yields under its own weight below the
+/// analysis's `max_factor` (`physics::plasticity::level_ground_yield_factor`): above that
+/// factor the far field is plastic, and such slopes' safety factors fall with refinement
+/// (README, "What accuracy costs").
+pub fn level_ground_notes(specs: &[RunSpec]) -> Vec<String> {
+    use crate::physics::plasticity::level_ground_yield_factor;
+    use crate::study::schema::{AnalysisMethod, MaterialModel, Scene};
+    let mut seen: Vec<String> = Vec::new();
+    let mut notes = Vec::new();
+    for spec in specs {
+        let s = &spec.study;
+        let (Scene::Slope(slope), Some(analysis)) = (&s.scene, &s.analysis) else { continue };
+        let m = &s.material;
+        let (MaterialModel::MohrCoulomb, Some(c)) = (m.model, m.cohesion) else { continue };
+        let depth = match (&slope.polygon, slope.height) {
+            (Some(poly), _) => {
+                poly.iter().map(|v| v[1]).fold(f64::MIN, f64::max) - poly.iter().map(|v| v[1]).fold(f64::MAX, f64::min)
+            }
+            (None, Some(h)) => h + slope.base.unwrap_or(0.0),
+            (None, None) => continue,
+        };
+        let reduce = analysis.method == AnalysisMethod::StrengthReduction;
+        let phi = m.friction_angle.unwrap_or(0.0).to_radians();
+        let weight = m.density * s.gravity * depth;
+        let Some(f) = level_ground_yield_factor(c, phi, m.poisson_ratio, weight, reduce) else { continue };
+        let key = format!("{c} {phi} {} {weight} {reduce}", m.poisson_ratio);
+        if f >= analysis.max_factor || seen.contains(&key) {
+            continue;
+        }
+        seen.push(key);
+        let k0 = m.poisson_ratio / (1.0 - m.poisson_ratio);
+        let method = if reduce { "strength reduction" } else { "gravity increase" };
+        notes.push(format!(
+            "note: the level ground behind this slope yields under its own weight from F = {f:.3} ({method}; \
+             the confined state K0 = ν/(1 − ν) = {k0:.2} at {depth} m depth on the Drucker–Prager surface): \
+             a safety factor above that is reached with the whole far field plastic, and those fall with \
+             refinement (the vertical cut at ν = 0.3, whose ground yields from F = 1.545: −9% from 20 to 40 \
+             particles per height; at ν = 0.45, from F = 4.856: −3.7%; README, \"What accuracy costs\"); \
+             an undrained (φ = 0) analysis would take ν near 0.5"
         ));
     }
     notes
@@ -260,6 +307,21 @@ mod tests {
         assert_eq!(notes.len(), 1, "{notes:?}");
         assert!(notes[0].contains("10 particles per slope height") && notes[0].contains("≤ 0.500 m"), "{}", notes[0]);
         assert!(resolution_notes(&specs(&[])).is_empty());
+    }
+
+    /// A Mohr–Coulomb slope whose level ground yields below `max_factor` gets one note
+    /// with the factor; the vertical cut at ν = 0.3 (1.545, worked by hand in
+    /// `physics::plasticity`) does, below a max_factor of 1.5 or with ν = 0.499 it does not.
+    #[test]
+    fn a_slope_whose_level_ground_yields_gets_a_note() {
+        let notes = level_ground_notes(&specs(&[]));
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert!(notes[0].contains("from F = 1.545") && notes[0].contains("K0 = ν/(1 − ν) = 0.43"), "{}", notes[0]);
+        assert!(level_ground_notes(&specs(&["analysis.max_factor=1.5"])).is_empty());
+        assert!(level_ground_notes(&specs(&["material.poisson_ratio=0.499"])).is_empty());
+        // The flat c–φ slope's ground yields before the first level.
+        let cphi = level_ground_notes(&specs_of("slope_cphi", &[]));
+        assert!(cphi.len() == 1 && cphi[0].contains("from F = 0.377"), "{cphi:?}");
     }
 
     /// Hourglass control on a yielding material earns a note; off, or on an elastic

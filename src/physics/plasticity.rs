@@ -75,6 +75,54 @@ impl DruckerPrager {
     }
 }
 
+/// Level ground under gravity: the factor at which its geostatic state first reaches
+/// the Drucker–Prager surface at the overburden `weight` = γz (Pa) of its deepest point.
+///
+/// Not in the paper. Far from the face a slope's elastic state under gravity is the
+/// laterally confined one, σ_v = −γz, σ_h = σ_zz = K0 σ_v with K0 = ν/(1 − ν) (plane
+/// strain, the side walls rollers), so √J2 = (1 − K0)γz/√3 and I1 = −(1 + 2K0)γz.
+/// Under the gravity increase (`reduce_strength` false) the stresses scale with F and
+/// the surface stays: F = k_c/(γz((1 − K0)/√3 − α_φ(1 + 2K0))). Under strength reduction
+/// the stresses stay and c/F, tan φ/F shrink the surface (found by bisection).
+/// `None` when the level ground never yields (the bracket ≤ 0: a K0 near 1 or a
+/// friction that the confinement mobilises). With K0 well below 1 and little friction the
+/// whole level ground behind a slope yields before the slope collapses (φ = 0,
+/// ν = 0.3: at N = γFH/c = 3.03 for the deepest point, below the vertical cut's 3.78);
+/// README "What accuracy costs": such slopes' safety factors fall with refinement.
+pub fn level_ground_yield_factor(
+    cohesion: f64,
+    friction_rad: f64,
+    poisson_ratio: f64,
+    weight: f64,
+    reduce_strength: bool,
+) -> Option<f64> {
+    let k0 = poisson_ratio / (1.0 - poisson_ratio);
+    let excess =
+        |dp: &DruckerPrager, w: f64| (1.0 - k0) * w / 3f64.sqrt() - dp.alpha_phi * (1.0 + 2.0 * k0) * w - dp.k_c;
+    if !reduce_strength {
+        let dp = DruckerPrager::matched(cohesion, friction_rad, 0.0, f64::INFINITY);
+        let per_weight = excess(&dp, 1.0) + dp.k_c;
+        return (per_weight > 0.0).then(|| dp.k_c / (weight * per_weight));
+    }
+    let at = |f: f64| {
+        let dp = DruckerPrager::matched(cohesion / f, (friction_rad.tan() / f).atan(), 0.0, f64::INFINITY);
+        excess(&dp, weight)
+    };
+    // Yielding grows with F; beyond 1e6 it is "never" for any slope.
+    let (mut lo, mut hi) = (1e-6, 1e6);
+    if at(hi) < 0.0 {
+        return None;
+    }
+    if at(lo) >= 0.0 {
+        return Some(lo);
+    }
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if at(mid) >= 0.0 { hi = mid } else { lo = mid }
+    }
+    Some(hi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -140,5 +188,38 @@ mod tests {
         let dp = DruckerPrager::matched(1.0e9, 0.0, 0.0, 1.0e5);
         let (s, _) = dp.return_map(1.0e8, 1.0e7, [-5.0e5, 0.0, 0.0, 0.0]);
         assert!((s[0] + 1.0e5).abs() < 1e-9);
+    }
+
+    /// The level ground's yield factor worked by hand. φ = 0, c = 100 kPa, ν = 0.3
+    /// (K0 = 3/7), γz = 196.2 kPa (the vertical cut's base): F = √3·c/((1 − K0)γz)
+    /// = 173205.08/112114.29 = 1.544898; and at that factor the K0 state lies on the
+    /// surface. ν = 0.45 (K0 = 9/11) raises it to √3·c/((2/11)γz) = 4.855392. The flat
+    /// c–φ slope (c = 9810 Pa, φ = 20°, ν = 0.3, γz = 196.2 kPa) yields already at
+    /// F = 0.37721 (α = 0.111847, k_c = 9043.75 Pa, per weight (1 − K0)/√3 − α(1 + 2K0) = 0.329914 − 0.207716),
+    /// and not at all at ν = 0.45 (0.104973 − 0.294869 < 0).
+    #[test]
+    fn level_ground_yields_where_the_k0_state_meets_the_surface() {
+        let w = 2000.0 * 9.81 * 10.0;
+        let f = level_ground_yield_factor(1.0e5, 0.0, 0.3, w, false).unwrap();
+        assert!((f - 1.544898).abs() < 1e-6, "F = {f}");
+        let (k0, sv) = (0.3 / 0.7, -f * w);
+        let mean = (1.0 + 2.0 * k0) * sv / 3.0;
+        let state = [-mean, sv - mean, k0 * sv - mean, 0.0];
+        let dp = DruckerPrager::matched(1.0e5, 0.0, 0.0, f64::INFINITY);
+        assert!(dp.yield_value(state).abs() < 1e-6 * dp.k_c, "f = {}", dp.yield_value(state));
+        let f45 = level_ground_yield_factor(1.0e5, 0.0, 0.45, w, false).unwrap();
+        assert!((f45 - 4.855392).abs() < 1e-6, "F = {f45}");
+        let phi = 20f64.to_radians();
+        let fc = level_ground_yield_factor(9810.0, phi, 0.3, w, false).unwrap();
+        assert!((fc - 0.37721).abs() < 1e-5, "F = {fc}");
+        assert_eq!(level_ground_yield_factor(9810.0, phi, 0.45, w, false), None);
+        // Strength reduction: at φ = 0 dividing c by F is multiplying the weight by F.
+        let sr = level_ground_yield_factor(1.0e5, 0.0, 0.3, w, true).unwrap();
+        assert!((sr - f).abs() < 1e-9 * f, "SR {sr} against GI {f}");
+        // With friction it is not: tan φ shrinks too, so the ground yields sooner than
+        // under a gravity increase of the same factor, but not for K0 near 1.
+        let src = level_ground_yield_factor(9810.0, phi, 0.3, w, true).unwrap();
+        assert!(src < 1.0 && src > 0.0, "SR {src}");
+        assert_eq!(level_ground_yield_factor(9810.0, phi, 0.499, w, true).map(|f| f > 1.0), Some(true));
     }
 }
