@@ -132,8 +132,8 @@ pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
         notes.push(format!(
             "note: scene.spacing = {} m gives {per_height:.0} particles per slope height (H = {height} m); \
              the safety factor still moves with the spacing there: the vertical cut's is +22% / +15% / \
-             +9% off its reference at 5 / 10 / 20 per height (ν = 0.3; at ν = 0.45 +17% / +8% at 10 / 20 \
-             and +4.6% at 40; README, \"What accuracy costs\"); scene.spacing ≤ \
+             +9% off its reference at 5 / 10 / 20 per height (ν = 0.3; at ν = 0.45 +17% / +8% / +4.6% at 10 / \
+             20 / 40, and below the lower bound at 80; README, \"What accuracy costs\"); scene.spacing ≤ \
              {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
             slope.spacing,
             height / RECOMMENDED_PER_HEIGHT
@@ -204,7 +204,7 @@ pub fn level_ground_notes(specs: &[RunSpec]) -> Vec<String> {
              the confined state K0 = ν/(1 − ν) = {k0:.2} at {depth} m depth on the Drucker–Prager surface): \
              a safety factor above that is reached with the whole far field plastic, and those fall with \
              refinement (the vertical cut at ν = 0.3, whose ground yields from F = 1.545: −9% from 20 to 40 \
-             particles per height; at ν = 0.45, from F = 4.856: −3.7%; README, \"What accuracy costs\"); \
+             particles per height; at ν = 0.45, from F = 4.856: −3.0%; README, \"What accuracy costs\"); \
              an undrained (φ = 0) analysis would take ν near 0.5"
         ));
     }
