@@ -48,6 +48,17 @@ impl RunResult {
             .unwrap_or_else(|| self.outcome.message())
     }
 
+    /// Every step the run computed: for a stability run the geostatic relaxation and every
+    /// level, the failed ones included (`steps` is the final state's step counter, and a
+    /// search goes back to the last stable state after a failed level, so it leaves
+    /// most of them out: 74,130 against 109,360 for the vertical cut at 40 per height).
+    pub fn steps_run(&self) -> u64 {
+        match &self.stability {
+            Some(r) => r.geostatic_steps + r.levels.iter().map(|l| l.steps).sum::<u64>(),
+            None => self.solver.step,
+        }
+    }
+
     /// The summary.json document.
     pub fn summary(&self, study: &Study) -> Value {
         let s = &self.solver;
@@ -69,6 +80,7 @@ impl RunResult {
             "n_solid": p.count(crate::sph::Kind::Solid),
             "n_wall": p.count(crate::sph::Kind::Wall),
             "steps": s.step,
+            "steps_run": self.steps_run(),
             "simulated_time": s.time,
             "last_dt": s.dt,
             "wall_seconds": self.wall_seconds,

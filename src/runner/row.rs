@@ -177,7 +177,9 @@ pub fn record(
     for k in ["sf", "sf_low", "sf_high"] {
         row.add(k, f(k))?;
     }
-    for k in ["cracks_tensile", "cracks_shear", "cracks_total", "fissure_particles", "n_particles", "steps"] {
+    for k in
+        ["cracks_tensile", "cracks_shear", "cracks_total", "fissure_particles", "n_particles", "steps", "steps_run"]
+    {
         row.add(k, i(k))?;
     }
     // The answers of the validation scenes that are not a safety factor (the accuracy

@@ -415,7 +415,7 @@ pub fn search_observed(
     let mut high = high.expect("bracketed");
     while high - low > analysis.tolerance {
         let mid = 0.5 * (low + high);
-        *solver = low_state.clone();
+        go_back(solver, low_state.clone());
         let (lvl, verdict, diverged) = level(solver, mid, &criterion, &tracker);
         levels.push(lvl);
         match verdict {
@@ -433,6 +433,17 @@ pub fn search_observed(
     }
     // The snapshot shows the failure mechanism; a level that blew up is not worth
     // showing, so then the last stable state is kept.
-    *solver = failed_state.unwrap_or(low_state);
+    go_back(solver, failed_state.unwrap_or(low_state));
     result(RunStatus::Ok, String::new(), Some(low), Some(high), levels, solver)
+}
+
+/// Goes back to an earlier `state` (a stable one, or the failed level kept for the
+/// pictures) but keeps the cost counters running: the
+/// pair visits and neighbour builds count what the run computed, failed levels included
+/// (like `RunResult::steps_run`; the step counter itself goes back with the state).
+fn go_back(solver: &mut Solver, state: Solver) {
+    let (visits, builds) = (solver.pair_visits, solver.nl.builds);
+    *solver = state;
+    solver.pair_visits = visits;
+    solver.nl.builds = builds;
 }

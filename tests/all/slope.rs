@@ -72,6 +72,28 @@ fn vertical_cut_bisects_to_its_stability_number_at_dx_1m() {
     assert!(first_step.start_unbalanced_force_ratio < 0.05, "{first_step:?}");
 }
 
+/// The run's cost counts every step it computed: the geostatic relaxation and every
+/// level, the failed ones too, which the final state's step counter (`steps`) leaves out
+/// because the search went back to the last stable state after each.
+#[test]
+fn steps_run_counts_the_failed_levels_that_steps_leaves_out() {
+    let r = coarse_cut();
+    let s = r.stability.as_ref().unwrap();
+    let failed: u64 = s.levels.iter().filter(|l| !l.stable).map(|l| l.steps).sum();
+    assert!(failed > 0, "a bisection has failed levels");
+    assert_eq!(r.steps_run(), s.geostatic_steps + s.levels.iter().map(|l| l.steps).sum::<u64>());
+    // The final state is the last failed level's end: the other failed levels are not
+    // in its counter.
+    let kept = s.levels.iter().filter(|l| !l.stable).map(|l| l.steps).max().unwrap();
+    assert!(
+        r.steps_run() >= r.solver.step + failed - kept,
+        "run {} against the counter {}",
+        r.steps_run(),
+        r.solver.step
+    );
+    assert!(r.steps_run() > r.solver.step);
+}
+
 /// SF does not depend on how the bracket is approached: steps 0.5 and 0.25 agree within
 /// the analysis tolerance.
 #[test]

@@ -53,6 +53,7 @@ fn polars_reads_runs_parquet_with_its_schema_and_metadata() {
         ("fissure_particles", DataType::Int64),
         ("n_particles", DataType::Int64),
         ("steps", DataType::Int64),
+        ("steps_run", DataType::Int64),
         ("period", DataType::Float64),
         ("peak_stress", DataType::Float64),
         ("crack_depth_median", DataType::Float64),
