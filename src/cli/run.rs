@@ -174,25 +174,21 @@ pub fn hourglass_notes(specs: &[RunSpec]) -> Vec<String> {
 pub fn level_ground_notes(specs: &[RunSpec]) -> Vec<String> {
     use crate::physics::plasticity::level_ground_yield_factor;
     use crate::study::schema::{AnalysisMethod, MaterialModel, Scene};
-    let mut seen: Vec<String> = Vec::new();
+    let mut seen: Vec<(f64, f64, f64, f64, bool)> = Vec::new();
     let mut notes = Vec::new();
     for spec in specs {
         let s = &spec.study;
         let (Scene::Slope(slope), Some(analysis)) = (&s.scene, &s.analysis) else { continue };
         let m = &s.material;
         let (MaterialModel::MohrCoulomb, Some(c)) = (m.model, m.cohesion) else { continue };
-        let depth = match (&slope.polygon, slope.height) {
-            (Some(poly), _) => {
-                poly.iter().map(|v| v[1]).fold(f64::MIN, f64::max) - poly.iter().map(|v| v[1]).fold(f64::MAX, f64::min)
-            }
-            (None, Some(h)) => h + slope.base.unwrap_or(0.0),
-            (None, None) => continue,
-        };
+        // From the crest down to the fixed base, whichever form the section has.
+        let (outline, crest) = crate::scene::slope::outline(slope);
+        let depth = crest[1] - outline.iter().fold(f64::MAX, |a, v| a.min(v[1]));
         let reduce = analysis.method == AnalysisMethod::StrengthReduction;
         let phi = m.friction_angle.unwrap_or(0.0).to_radians();
         let weight = m.density * s.gravity * depth;
         let Some(f) = level_ground_yield_factor(c, phi, m.poisson_ratio, weight, reduce) else { continue };
-        let key = format!("{c} {phi} {} {weight} {reduce}", m.poisson_ratio);
+        let key = (c, phi, m.poisson_ratio, weight, reduce);
         if f >= analysis.max_factor || seen.contains(&key) {
             continue;
         }

@@ -97,16 +97,16 @@ pub fn level_ground_yield_factor(
     reduce_strength: bool,
 ) -> Option<f64> {
     let k0 = poisson_ratio / (1.0 - poisson_ratio);
-    let excess =
-        |dp: &DruckerPrager, w: f64| (1.0 - k0) * w / 3f64.sqrt() - dp.alpha_phi * (1.0 + 2.0 * k0) * w - dp.k_c;
+    // f of the K0 state per unit overburden, less k_c: (1 − K0)/√3 − α_φ(1 + 2K0).
+    let per_weight = |dp: &DruckerPrager| (1.0 - k0) / 3f64.sqrt() - dp.alpha_phi * (1.0 + 2.0 * k0);
     if !reduce_strength {
         let dp = DruckerPrager::matched(cohesion, friction_rad, 0.0, f64::INFINITY);
-        let per_weight = excess(&dp, 1.0) + dp.k_c;
-        return (per_weight > 0.0).then(|| dp.k_c / (weight * per_weight));
+        let w = per_weight(&dp);
+        return (w > 0.0).then(|| dp.k_c / (weight * w));
     }
     let at = |f: f64| {
         let dp = DruckerPrager::matched(cohesion / f, (friction_rad.tan() / f).atan(), 0.0, f64::INFINITY);
-        excess(&dp, weight)
+        per_weight(&dp) * weight - dp.k_c
     };
     // Yielding grows with F; beyond 1e6 it is "never" for any slope.
     let (mut lo, mut hi) = (1e-6, 1e6);

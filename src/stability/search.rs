@@ -438,9 +438,9 @@ pub fn search_observed(
 }
 
 /// Goes back to an earlier `state` (a stable one, or the failed level kept for the
-/// pictures) but keeps the cost counters running: the
-/// pair visits and neighbour builds count what the run computed, failed levels included
-/// (like `RunResult::steps_run`; the step counter itself goes back with the state).
+/// pictures) but keeps the cost counters running: the pair visits and neighbour builds
+/// count what the run computed, failed levels included (like `RunResult::steps_run`;
+/// the step counter itself goes back with the state).
 fn go_back(solver: &mut Solver, state: Solver) {
     let (visits, builds) = (solver.pair_visits, solver.nl.builds);
     *solver = state;
