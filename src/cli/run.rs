@@ -174,7 +174,7 @@ pub fn hourglass_notes(specs: &[RunSpec]) -> Vec<String> {
 pub fn level_ground_notes(specs: &[RunSpec]) -> Vec<String> {
     use crate::physics::plasticity::level_ground_yield_factor;
     use crate::study::schema::{AnalysisMethod, MaterialModel, Scene};
-    let mut seen: Vec<(f64, f64, f64, f64, bool)> = Vec::new();
+    let mut seen: Vec<(f64, f64, f64, f64, f64, bool)> = Vec::new();
     let mut notes = Vec::new();
     for spec in specs {
         let s = &spec.study;
@@ -187,8 +187,9 @@ pub fn level_ground_notes(specs: &[RunSpec]) -> Vec<String> {
         let reduce = analysis.method == AnalysisMethod::StrengthReduction;
         let phi = m.friction_angle.unwrap_or(0.0).to_radians();
         let weight = m.density * s.gravity * depth;
-        let Some(f) = level_ground_yield_factor(c, phi, m.poisson_ratio, weight, reduce) else { continue };
-        let key = (c, phi, m.poisson_ratio, weight, reduce);
+        let psi = m.dilation_angle.unwrap_or(0.0).to_radians();
+        let Some(f) = level_ground_yield_factor(c, phi, psi, m.poisson_ratio, weight, reduce) else { continue };
+        let key = (c, phi, psi, m.poisson_ratio, weight, reduce);
         if f >= analysis.max_factor || seen.contains(&key) {
             continue;
         }
@@ -317,7 +318,7 @@ mod tests {
         assert!(level_ground_notes(&specs(&["material.poisson_ratio=0.499"])).is_empty());
         // The flat c–φ slope's ground yields before the first level.
         let cphi = level_ground_notes(&specs_of("slope_cphi", &[]));
-        assert!(cphi.len() == 1 && cphi[0].contains("from F = 0.377"), "{cphi:?}");
+        assert!(cphi.len() == 1 && cphi[0].contains("from F = 0.398"), "{cphi:?}");
     }
 
     /// Hourglass control on a yielding material earns a note; off, or on an elastic

@@ -2,9 +2,13 @@
 //! (physics-notes.md "Beyond the paper"; Bui, Fukagawa, Sako & Ohno 2008), with a
 //! tension cut-off and a dilation angle ψ for non-associated flow. Not in the paper.
 //!
-//! Tension positive: I1 = σxx + σyy + σzz, J2 = ½ s:s. Yield f = α_φ I1 + √J2 − k_c with
-//! α_φ = tan φ/√(9 + 12 tan²φ), k_c = 3c/√(9 + 12 tan²φ); plastic potential
-//! g = α_ψ I1 + √J2. The return from an elastic trial state is closed-form:
+//! Tension positive: I1 = σxx + σyy + σzz, J2 = ½ s:s. Yield f = α_φ I1 + √J2 − k_c;
+//! plastic potential g = α_ψ I1 + √J2 with α_ψ = tan ψ/√(9 + 12 tan²ψ) (which gives the
+//! plane-strain dilation angle ψ). α_φ and k_c are matched *for that flow rule*
+//! (`DruckerPrager::matched`): **deviation from physics-notes.md**, whose
+//! α_φ = tan φ/√(9 + 12 tan²φ), k_c = 3c/√(9 + 12 tan²φ) is exact only for associated
+//! flow (ψ = φ, where both agree); with ψ = 0 it collapses at c' = 0.98c, φ' = 19.6° for
+//! φ = 20° (0.93c, 33.0° for 35°). The return from an elastic trial state is closed-form:
 //! Δλ = f_trial/(9Kα_φα_ψ + G), I1 ← I1 − 9Kα_ψΔλ, √J2 ← √J2 − GΔλ; when that would
 //! pass the apex the state goes to the apex (s = 0, I1 = k_c/α_φ). The cut-off keeps the
 //! mean stress at or below σt.
@@ -19,21 +23,30 @@ pub struct DruckerPrager {
     pub tension_cutoff: f64,
 }
 
-/// α = tan θ/√(9 + 12 tan²θ).
+/// α = tan θ/√(9 + 12 tan²θ): the potential's α_ψ for a plane-strain dilation angle θ
+/// (and the associated match's α_φ).
 pub fn alpha(angle_rad: f64) -> f64 {
     let t = angle_rad.tan();
     t / (9.0 + 12.0 * t * t).sqrt()
 }
 
 impl DruckerPrager {
+    /// The surface whose plane-strain plastic flow under the potential of ψ is
+    /// Mohr–Coulomb's (c, φ). At plastic flow the strain rate is all plastic and
+    /// ε̇_zz = 0, so ∂g/∂σ_zz = α_ψ + s_zz/(2√J2) = 0: s_zz = −2α_ψ√J2. With the in-plane
+    /// radius t = √(¼(σxx − σyy)² + σxy²) and mean s_m = ½(σxx + σyy), J2 = t² + ¾s_zz²
+    /// gives √J2 = t/√(1 − 3α_ψ²) and I1 = 3s_m − 3α_ψ√J2, so f = 0 reads
+    /// t = (k_c − 3α_φ s_m)·√(1 − 3α_ψ²)/(1 − 3α_φα_ψ). Equal to t = c cos φ − s_m sin φ:
+    /// α_φ = sin φ/(3(√(1 − 3α_ψ²) + α_ψ sin φ)), k_c = c cos φ (1 − 3α_φα_ψ)/√(1 − 3α_ψ²).
+    /// ψ = φ gives tan φ/√(9 + 12 tan²φ) and 3c/√(9 + 12 tan²φ) (Bui et al. 2008's
+    /// match); ψ = 0 gives sin φ/3 and c cos φ.
     pub fn matched(cohesion: f64, friction_rad: f64, dilation_rad: f64, tension_cutoff: f64) -> DruckerPrager {
-        let t = friction_rad.tan();
-        DruckerPrager {
-            alpha_phi: alpha(friction_rad),
-            k_c: 3.0 * cohesion / (9.0 + 12.0 * t * t).sqrt(),
-            alpha_psi: alpha(dilation_rad),
-            tension_cutoff,
-        }
+        let alpha_psi = alpha(dilation_rad);
+        let root = (1.0 - 3.0 * alpha_psi * alpha_psi).sqrt();
+        let (sin_phi, cos_phi) = friction_rad.sin_cos();
+        let alpha_phi = sin_phi / (3.0 * (root + alpha_psi * sin_phi));
+        let k_c = cohesion * cos_phi * (1.0 - 3.0 * alpha_phi * alpha_psi) / root;
+        DruckerPrager { alpha_phi, k_c, alpha_psi, tension_cutoff }
     }
 
     /// Returns the trial stress (p, τxx, τyy, τxy; τzz = −τxx − τyy) to the yield
@@ -81,6 +94,7 @@ impl DruckerPrager {
 /// Not in the paper. Far from the face a slope's elastic state under gravity is the
 /// laterally confined one, σ_v = −γz, σ_h = σ_zz = K0 σ_v with K0 = ν/(1 − ν) (plane
 /// strain, the side walls rollers), so √J2 = (1 − K0)γz/√3 and I1 = −(1 + 2K0)γz.
+/// The surface is the one the flow rule of `dilation_rad` matches (`DruckerPrager::matched`).
 /// Under the gravity increase (`reduce_strength` false) the stresses scale with F and
 /// the surface stays: F = k_c/(γz((1 − K0)/√3 − α_φ(1 + 2K0))). Under strength reduction
 /// the stresses stay and c/F, tan φ/F shrink the surface (found by bisection).
@@ -92,6 +106,7 @@ impl DruckerPrager {
 pub fn level_ground_yield_factor(
     cohesion: f64,
     friction_rad: f64,
+    dilation_rad: f64,
     poisson_ratio: f64,
     weight: f64,
     reduce_strength: bool,
@@ -100,12 +115,13 @@ pub fn level_ground_yield_factor(
     // f of the K0 state per unit overburden, less k_c: (1 − K0)/√3 − α_φ(1 + 2K0).
     let per_weight = |dp: &DruckerPrager| (1.0 - k0) / 3f64.sqrt() - dp.alpha_phi * (1.0 + 2.0 * k0);
     if !reduce_strength {
-        let dp = DruckerPrager::matched(cohesion, friction_rad, 0.0, f64::INFINITY);
+        let dp = DruckerPrager::matched(cohesion, friction_rad, dilation_rad, f64::INFINITY);
         let w = per_weight(&dp);
         return (w > 0.0).then(|| dp.k_c / (weight * w));
     }
     let at = |f: f64| {
-        let dp = DruckerPrager::matched(cohesion / f, (friction_rad.tan() / f).atan(), 0.0, f64::INFINITY);
+        let phi = (friction_rad.tan() / f).atan();
+        let dp = DruckerPrager::matched(cohesion / f, phi, dilation_rad.min(phi), f64::INFINITY);
         per_weight(&dp) * weight - dp.k_c
     };
     // Yielding grows with F; beyond 1e6 it is "never" for any slope.
@@ -194,32 +210,83 @@ mod tests {
     /// (K0 = 3/7), γz = 196.2 kPa (the vertical cut's base): F = √3·c/((1 − K0)γz)
     /// = 173205.08/112114.29 = 1.544898; and at that factor the K0 state lies on the
     /// surface. ν = 0.45 (K0 = 9/11) raises it to √3·c/((2/11)γz) = 4.855392. The flat
-    /// c–φ slope (c = 9810 Pa, φ = 20°, ν = 0.3, γz = 196.2 kPa) yields already at
-    /// F = 0.37721 (α = 0.111847, k_c = 9043.75 Pa, per weight (1 − K0)/√3 − α(1 + 2K0) = 0.329914 − 0.207716),
-    /// and not at all at ν = 0.45 (0.104973 − 0.294869 < 0).
+    /// c–φ slope (c = 9810 Pa, φ = 20°, ψ = 0, ν = 0.3, γz = 196.2 kPa) yields already at
+    /// F = 0.397543 (α = sin φ/3 = 0.114007, k_c = c cos φ = 9218.38 Pa, per weight
+    /// (1 − K0)/√3 − α(1 + 2K0) = 0.329914 − 0.211727), and not at all at ν = 0.45
+    /// (0.104973 − 0.300564 < 0).
     #[test]
     fn level_ground_yields_where_the_k0_state_meets_the_surface() {
         let w = 2000.0 * 9.81 * 10.0;
-        let f = level_ground_yield_factor(1.0e5, 0.0, 0.3, w, false).unwrap();
+        let f = level_ground_yield_factor(1.0e5, 0.0, 0.0, 0.3, w, false).unwrap();
         assert!((f - 1.544898).abs() < 1e-6, "F = {f}");
         let (k0, sv) = (0.3 / 0.7, -f * w);
         let mean = (1.0 + 2.0 * k0) * sv / 3.0;
         let state = [-mean, sv - mean, k0 * sv - mean, 0.0];
         let dp = DruckerPrager::matched(1.0e5, 0.0, 0.0, f64::INFINITY);
         assert!(dp.yield_value(state).abs() < 1e-6 * dp.k_c, "f = {}", dp.yield_value(state));
-        let f45 = level_ground_yield_factor(1.0e5, 0.0, 0.45, w, false).unwrap();
+        let f45 = level_ground_yield_factor(1.0e5, 0.0, 0.0, 0.45, w, false).unwrap();
         assert!((f45 - 4.855392).abs() < 1e-6, "F = {f45}");
         let phi = 20f64.to_radians();
-        let fc = level_ground_yield_factor(9810.0, phi, 0.3, w, false).unwrap();
-        assert!((fc - 0.37721).abs() < 1e-5, "F = {fc}");
-        assert_eq!(level_ground_yield_factor(9810.0, phi, 0.45, w, false), None);
+        let fc = level_ground_yield_factor(9810.0, phi, 0.0, 0.3, w, false).unwrap();
+        assert!((fc - 0.397543).abs() < 1e-6, "F = {fc}");
+        assert_eq!(level_ground_yield_factor(9810.0, phi, 0.0, 0.45, w, false), None);
         // Strength reduction: at φ = 0 dividing c by F is multiplying the weight by F.
-        let sr = level_ground_yield_factor(1.0e5, 0.0, 0.3, w, true).unwrap();
+        let sr = level_ground_yield_factor(1.0e5, 0.0, 0.0, 0.3, w, true).unwrap();
         assert!((sr - f).abs() < 1e-9 * f, "SR {sr} against GI {f}");
         // With friction it is not: tan φ shrinks too, so the ground yields sooner than
         // under a gravity increase of the same factor, but not for K0 near 1.
-        let src = level_ground_yield_factor(9810.0, phi, 0.3, w, true).unwrap();
+        let src = level_ground_yield_factor(9810.0, phi, 0.0, 0.3, w, true).unwrap();
         assert!(src < 1.0 && src > 0.0, "SR {src}");
-        assert_eq!(level_ground_yield_factor(9810.0, phi, 0.499, w, true).map(|f| f > 1.0), Some(true));
+        assert_eq!(level_ground_yield_factor(9810.0, phi, 0.0, 0.499, w, true).map(|f| f > 1.0), Some(true));
+    }
+
+    /// Drives one plane-strain material point (ε_zz = 0, K = 100 MPa, G = 60 MPa) in
+    /// simple shear at a constant pressure p0 (the in-plane volume follows the dilation)
+    /// until its stress stops changing, and returns
+    /// (t, s_m): the in-plane Mohr circle's radius and centre (tension positive).
+    fn plane_strain_flow(dp: &DruckerPrager, p0: f64) -> (f64, f64) {
+        let (bulk, shear) = (1.0e8, 6.0e7);
+        let (mut s, mut e) = ([p0, 0.0, 0.0, 0.0], 0.0);
+        for _ in 0..200_000 {
+            // Hooke for dε_xy = 2e-6 and an in-plane expansion dε_xx = dε_yy = e (ε_zz = 0:
+            // dp = −2Ke, dτ_xx = dτ_yy = 2G(e − 2e/3)), then the return. e follows the
+            // dilation: it grows by what brings the last pressure back to p0.
+            e += (s[0] - p0) / (2.0 * bulk);
+            s[0] -= 2.0 * bulk * e;
+            s[1] += 2.0 * shear * e / 3.0;
+            s[2] += 2.0 * shear * e / 3.0;
+            s[3] += 2.0 * shear * 2.0e-6;
+            s = dp.return_map(bulk, shear, s).0;
+        }
+        let [p, txx, tyy, txy] = s;
+        (((0.5 * (txx - tyy)).powi(2) + txy * txy).sqrt(), -p + 0.5 * (txx + tyy))
+    }
+
+    /// The match is Mohr–Coulomb's at plane-strain plastic flow for every flow rule: the
+    /// in-plane circle ends on t = c cos φ − s_m sin φ to 1e-4, with ψ = 0, 10°, φ, and
+    /// with c = 0. The associated match used with ψ = 0 (what this code did before) ends
+    /// 4% low at φ = 30° (c' = 0.949c, φ' = 28.7°): checked too, so the test can fail.
+    #[test]
+    fn plane_strain_flow_follows_mohr_coulomb_for_any_dilation() {
+        let (c, p0) = (1.0e5, 1.0e5);
+        for (phi_deg, psi_deg, coh) in
+            [(20.0, 0.0, c), (30.0, 0.0, c), (30.0, 10.0, c), (30.0, 30.0, c), (0.0, 0.0, c), (40.0, 0.0, 0.0)]
+        {
+            let (phi, psi): (f64, f64) = (f64::to_radians(phi_deg), f64::to_radians(psi_deg));
+            let dp = DruckerPrager::matched(coh, phi, psi, f64::INFINITY);
+            let (t, s_m) = plane_strain_flow(&dp, p0);
+            let mc = coh * phi.cos() - s_m * phi.sin();
+            assert!((t - mc).abs() < 1e-4 * mc, "φ = {phi_deg}, ψ = {psi_deg}: t = {t:.2} against {mc:.2}");
+        }
+        let phi = 30f64.to_radians();
+        let associated = DruckerPrager {
+            alpha_phi: alpha(phi),
+            k_c: 3.0 * c / 13f64.sqrt(),
+            alpha_psi: 0.0,
+            tension_cutoff: f64::INFINITY,
+        };
+        let (t, s_m) = plane_strain_flow(&associated, p0);
+        let mc = c * phi.cos() - s_m * phi.sin();
+        assert!(t < 0.97 * mc, "the associated match with ψ = 0: t = {t:.2} against {mc:.2}");
     }
 }

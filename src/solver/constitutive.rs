@@ -174,7 +174,6 @@ mod tests {
     use super::*;
     use crate::physics::fracture::{Coupling, DamagedContact, FractureCoupling};
     use crate::physics::joint_contact::{Coulomb, JointContact};
-    use crate::physics::plasticity::alpha;
     use crate::physics::walls;
 
     fn brittle_model(damaged: DamagedContact) -> (Model, usize) {
@@ -199,7 +198,8 @@ mod tests {
     }
 
     /// `residual`: a particle that fails in shear under pressure p keeps ξ = 1 and the
-    /// shear its pressure holds by friction, √J2 = 3α(φ_r)·p (c = 0); the `contact` mode
+    /// shear its pressure holds by friction, τ = p sin φ_r (c = 0, Mohr–Coulomb in plane
+    /// strain: `DruckerPrager::matched` with ψ = 0, α = sin φ_r/3); the `contact` mode
     /// zeroes it (Eq. 6). Under strength reduction F the friction is tan φ_r/F.
     #[test]
     fn broken_rock_keeps_the_shear_its_friction_holds() {
@@ -208,7 +208,7 @@ mod tests {
         load(&mut m, i, [p0, 0.0, 0.0, shear]);
         mark_failed(&mut m, i, Failure::Shear, 0.0, 1.0);
         assert_eq!((m.particles.xi[i], m.particles.state[i]), (1.0, State::Shear));
-        let kept = 3.0 * alpha(35f64.to_radians()) * p0;
+        let kept = 35f64.to_radians().sin() * p0;
         let s = state(&m, i);
         assert!((s[0] - p0).abs() < 1e-6 && (s[3] - kept).abs() < 1e-6 * kept, "{s:?} vs τ = {kept:.4e}");
         // The next steps hold it there: a larger trial shear returns to the same surface.
@@ -219,7 +219,7 @@ mod tests {
         m.strength_factor = 2.0;
         let (mut p, mut txx, mut tyy, mut txy, mut shift) = ([p0], 0.0, 0.0, shear, 0.0);
         correct(&m, i, &mut p, &mut txx, &mut tyy, &mut txy, &mut shift, 1.0);
-        let reduced = 3.0 * alpha((35f64.to_radians().tan() / 2.0).atan()) * p0;
+        let reduced = (35f64.to_radians().tan() / 2.0).atan().sin() * p0;
         assert!((txy - reduced).abs() < 1e-6 * reduced && reduced < 0.6 * kept, "{txy:.4e} vs {reduced:.4e}");
 
         let (mut c, j) = brittle_model(DamagedContact::Contact);

@@ -105,14 +105,16 @@ fn vertical_cut_stability_number_does_not_depend_on_the_step() {
 }
 
 /// φ > 0: the flat c–φ slope (2:1, φ = 20°, c/γH = 0.05, no foundation) against
-/// Bishop's F_g = 3.39 (bench/bishop.py --fine).
+/// Bishop's F_g = 3.39 (bench/bishop.py --fine), approached from above: 4.5 at this
+/// spacing (10 per height), 3.92 at 20 (README "What accuracy costs"). The band is ±7%:
+/// the old associated match with ψ = 0 (a material flowing at φ' = 19.6°, c' = 0.98c)
+/// gave 4.0, outside it.
 #[test]
-fn flat_c_phi_slope_gravity_factor_near_bishop() {
+fn flat_c_phi_slope_gravity_factor_from_above_bishop() {
     let r = run_study(CPHI, &[COARSE]);
     assert_eq!(r.status(), "ok", "{}", r.outcome.message());
     let sf = r.stability.as_ref().unwrap().sf.unwrap();
-    // 4.0 at this spacing (3.48 / 3.23 at 20 / 40 particles per height).
-    assert!((3.2..=4.3).contains(&sf), "F_g = {sf} (Bishop 3.39)");
+    assert!((4.2..=4.8).contains(&sf), "F_g = {sf} (Bishop 3.39)");
     assert_bisection(&r, 1.0, 0.5, 0.02);
 }
 
@@ -172,11 +174,18 @@ fn old_failure_keys_name_their_replacement() {
 /// A cohesionless slope steeper than φ (45° against φ = 35°) cannot stand: under gravity
 /// increase it is `unstable_at_start` (the counterpart of the flatter slope above), and
 /// strength reduction finds the infinite-slope answer SF = tan φ / tan β = 0.700: the
-/// bracket must hold it within 5% (tan(φ/F) in place of tan φ / F would give 0.75–0.8).
+/// bracket must hold it within 5% (tan(φ/F) in place of tan φ / F would give 0.78). At
+/// 20 particles per height (10 per height gives [0.75, 0.775]: the coarse lattice's
+/// excess strength, README "What accuracy costs").
 #[test]
 fn cohesionless_slope_steeper_than_phi_fails_at_tan_phi_over_tan_beta() {
-    let base =
-        [COARSE, "scene.angle=45", "material.cohesion=0", "material.friction_angle=35", "material.dilation_angle=0"];
+    let base = [
+        "scene.spacing=0.5",
+        "scene.angle=45",
+        "material.cohesion=0",
+        "material.friction_angle=35",
+        "material.dilation_angle=0",
+    ];
     let gi = run_study("studies/validation/slope_60.yaml", &base);
     assert_eq!(gi.status(), "unstable_at_start", "{}", gi.outcome.message());
     let mut sr_sets = base.to_vec();
@@ -199,12 +208,13 @@ fn cohesionless_slope_steeper_than_phi_fails_at_tan_phi_over_tan_beta() {
 /// material of its residual friction φ_r: a 45° brittle slope whose every particle is
 /// broken from the start has the strength-reduction answer SF = tan φ_r / tan β of the
 /// infinite slope, 0.700 for φ_r = 35° and 0.466 for φ_r = 25° (the rock's own φ = 35°
-/// in both, so the second bracket moves only if φ_r is what holds the slope), within 5%.
+/// in both, so the second bracket moves only if φ_r is what holds the slope), within 5%,
+/// at 20 particles per height (as the test above).
 #[test]
 fn fully_broken_residual_slope_fails_at_tan_phi_r_over_tan_beta() {
     for phi_r in [35.0f64, 25.0] {
         let sets = [
-            COARSE.to_string(),
+            "scene.spacing=0.5".to_string(),
             "scene.angle=45".into(),
             "material.model=brittle".into(),
             "material.friction_angle=35".into(),
