@@ -133,7 +133,8 @@ pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
             "note: scene.spacing = {} m gives {per_height:.0} particles per slope height (H = {height} m); \
              the safety factor still moves with the spacing there: the vertical cut's is +22% / +15% / \
              +9% off its reference at 5 / 10 / 20 per height (ν = 0.3; at ν = 0.45 +17% / +8% / +4.6% at 10 / \
-             20 / 40, and below the lower bound at 80; README, \"What accuracy costs\"); scene.spacing ≤ \
+             20 / 40, and below the lower bound at 80), a frictional slope's more (the flat c–φ slope's +33% / \
+             +16% / +7% at 10 / 20 / 40; README, \"What accuracy costs\"); scene.spacing ≤ \
              {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
             slope.spacing,
             height / RECOMMENDED_PER_HEIGHT
