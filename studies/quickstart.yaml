@@ -19,7 +19,7 @@
 # 2026-12-18 with the same answers).
 #
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3,
-# at most 10,000 steps a level)
+# at most 20,000 steps a level)
 # so that it finishes quickly; for real numbers refine `scene.spacing`,
 # `analysis.tolerance` and `numerics.equilibrium_tolerance`. (The brittle IKSPH
 # material is available, `material.model: brittle`; at this coarse spacing its
@@ -55,10 +55,13 @@ analysis:
   max_factor: 8.0
 numerics:
   artificial_stress: 0.0
+  # The Bonet-Lok corrected divergence: with the plain one a sheared slip band
+  # compresses and gains frictional strength (README "What accuracy costs").
+  kernel_correction: true
   damping: adaptive
   equilibrium_tolerance: 1.0e-3
 run:
-  max_steps: 10000
+  max_steps: 20000
 design:
   grid: {fissures.length.normal.mean: [4.0, 8.0]}
   replicates: 3

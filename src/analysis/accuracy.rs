@@ -139,15 +139,21 @@ fn observed_order(levels: &[Level], k: usize, given: bool) -> Option<f64> {
 }
 
 /// The log–log picture: relative error (%) against wall time per level, one line per
-/// sweep, each point labelled with its setting. Levels without an error (the
+/// sweep, each point labelled with its setting and its signed error (the log scale
+/// shows |error|; the sign says from which side). Levels without an error (the
 /// reference level, runs without an answer) and exact answers (error 0) are left out.
 pub fn picture(path: &Path, title: &str, sweeps: &[(String, Accuracy)]) -> Result<()> {
-    let points: Vec<Vec<(f64, f64, f64)>> = sweeps
+    // (wall time, |error| %, setting, signed error %)
+    let points: Vec<Vec<(f64, f64, f64, f64)>> = sweeps
         .iter()
         .map(|(_, a)| {
             a.levels
                 .iter()
-                .filter_map(|l| l.error.filter(|&e| e > 0.0).map(|e| (l.wall_seconds.max(1e-3), 100.0 * e, l.setting)))
+                .filter_map(|l| {
+                    let e = l.error.filter(|&e| e > 0.0)?;
+                    let signed = l.answer.map_or(f64::NAN, |v| 100.0 * (v - a.reference) / a.reference.abs());
+                    Some((l.wall_seconds.max(1e-3), 100.0 * e, l.setting, signed))
+                })
                 .collect()
         })
         .collect();
@@ -155,7 +161,7 @@ pub fn picture(path: &Path, title: &str, sweeps: &[(String, Accuracy)]) -> Resul
     if all().next().is_none() {
         bail!("no level has a non-zero error to draw");
     }
-    let span = |f: fn(&(f64, f64, f64)) -> f64| {
+    let span = |f: fn(&(f64, f64, f64, f64)) -> f64| {
         let (lo, hi) = all().map(f).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
         (lo / 2.0, hi * 2.0)
     };
@@ -191,8 +197,9 @@ pub fn picture(path: &Path, title: &str, sweeps: &[(String, Accuracy)]) -> Resul
             chart.draw_series(line.iter().map(|&p| Circle::new(p, 5, color.filled()))).map_err(err)?;
             let style = TextStyle::from((FONT, 13).into_font()).color(&color);
             let short = a.key.rsplit('.').next().unwrap_or(&a.key);
-            let text =
-                |p: &(f64, f64, f64)| Text::new(format!("{short} {}", p.2), (p.0 * 1.06, p.1 * 1.06), style.clone());
+            let text = |p: &(f64, f64, f64, f64)| {
+                Text::new(format!("{short} {}: {:+.1}%", p.2, p.3), (p.0 * 1.06, p.1 * 1.06), style.clone())
+            };
             chart.draw_series(pts.iter().map(text)).map_err(err)?;
         }
         chart

@@ -58,8 +58,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::from(2));
     };
     if !args.quiet {
-        for note in
-            resolution_notes(&specs).into_iter().chain(hourglass_notes(&specs)).chain(level_ground_notes(&specs))
+        for note in resolution_notes(&specs)
+            .into_iter()
+            .chain(hourglass_notes(&specs))
+            .chain(level_ground_notes(&specs))
+            .chain(divergence_notes(&specs))
         {
             eprintln!("{note}");
         }
@@ -133,8 +136,8 @@ pub fn resolution_notes(specs: &[RunSpec]) -> Vec<String> {
             "note: scene.spacing = {} m gives {per_height:.0} particles per slope height (H = {height} m); \
              the safety factor still moves with the spacing there: the vertical cut's is +22% / +15% / \
              +9% off its reference at 5 / 10 / 20 per height (ν = 0.3; at ν = 0.45 +17% / +8% / +4.6% at 10 / \
-             20 / 40, and below the lower bound at 80), a frictional slope's more (the flat c–φ slope's +33% / \
-             +16% / +7% at 10 / 20 / 40; README, \"What accuracy costs\"); scene.spacing ≤ \
+             20 / 40, and below the lower bound at 80), the flat c–φ slope's +25% / +3% / \
+             −5 to −8% at 10 / 20 / 40 with the corrected divergence; README, \"What accuracy costs\"); scene.spacing ≤ \
              {:.3} m gives {RECOMMENDED_PER_HEIGHT:.0} per height",
             slope.spacing,
             height / RECOMMENDED_PER_HEIGHT
@@ -204,6 +207,36 @@ pub fn level_ground_notes(specs: &[RunSpec]) -> Vec<String> {
              refinement (the vertical cut at ν = 0.3, whose ground yields from F = 1.545: −9% from 20 to 40 \
              particles per height; at ν = 0.45, from F = 4.856: −3.0%; README, \"What accuracy costs\"); \
              an undrained (φ = 0) analysis would take ν near 0.5"
+        ));
+    }
+    notes
+}
+
+/// A note for every distinct friction angle of the Mohr–Coulomb slopes with φ > 0 that
+/// run the plain SPH divergence (`numerics.kernel_correction: false`): once a slip band
+/// shears the particle lattice the plain divergence of its isochoric shear is a
+/// compression (`physics::kernel_correction`'s test), which raises the band's pressure
+/// and with it the frictional strength, so such a safety factor comes out high (README,
+/// "What accuracy costs").
+pub fn divergence_notes(specs: &[RunSpec]) -> Vec<String> {
+    use crate::study::schema::{MaterialModel, Scene};
+    let mut seen: Vec<f64> = Vec::new();
+    let mut notes = Vec::new();
+    for spec in specs {
+        let s = &spec.study;
+        let (Scene::Slope(_), Some(_)) = (&s.scene, &s.analysis) else { continue };
+        let phi = s.material.friction_angle.unwrap_or(0.0);
+        let plain = s.material.model == MaterialModel::MohrCoulomb && !s.numerics.kernel_correction;
+        if !plain || phi <= 0.0 || seen.contains(&phi) {
+            continue;
+        }
+        seen.push(phi);
+        notes.push(format!(
+            "note: a frictional slope (φ = {phi}°) with the plain SPH divergence: a slip band that shears the \
+             particle lattice compresses and gains strength, so the safety factor comes out high (the flat \
+             c–φ slope: +47% / +16% / +10% over Bishop at 10 / 20 / 40 particles per height, against +25% / \
+             +3% / −5 to −8% with the corrected divergence; README, \"What accuracy costs\"); \
+             numerics.kernel_correction: true corrects it"
         ));
     }
     notes
@@ -320,6 +353,17 @@ mod tests {
         // The flat c–φ slope's ground yields before the first level.
         let cphi = level_ground_notes(&specs_of("slope_cphi", &[]));
         assert!(cphi.len() == 1 && cphi[0].contains("from F = 0.398"), "{cphi:?}");
+    }
+
+    /// A frictional Mohr–Coulomb slope with the plain divergence earns one note; with the
+    /// corrected one (the shipped c–φ study), or at φ = 0, none.
+    #[test]
+    fn a_frictional_slope_with_the_plain_divergence_gets_a_note() {
+        let notes = divergence_notes(&specs_of("slope_cphi", &["numerics.kernel_correction=false"]));
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert!(notes[0].contains("φ = 20°") && notes[0].contains("kernel_correction: true"), "{}", notes[0]);
+        assert!(divergence_notes(&specs_of("slope_cphi", &[])).is_empty());
+        assert!(divergence_notes(&specs(&[])).is_empty(), "the vertical cut has φ = 0");
     }
 
     /// Hourglass control on a yielding material earns a note; off, or on an elastic

@@ -3,12 +3,13 @@
 # and 40 particles per height, with nu = 0.45.
 #   cargo run --release -- run studies/accuracy/slope_cphi_spacing.yaml --out outputs/accuracy/slope_cphi_spacing
 #   cargo run --release -- summarize outputs/accuracy/slope_cphi_spacing --accuracy --reference 3.39
-# Why nu: with nu = 0.3 (K0 = 0.43) its level ground is plastic from F = 0.377, before
-# the first level, and F_g falls 7.7% from 20 to 40 per height; with nu >= 0.37 (K0 >=
-# 0.58; Jaky's K0 = 1 - sin(phi) = 0.66 for phi = 20 deg is nu = 0.40) the ground never
-# yields. Reference: Bishop's simplified method, F_g = 3.39 (associated limit analysis;
-# with psi = 0 a lower collapse factor is expected).
-# About 8 minutes on two cores.
+# Why nu: with nu = 0.3 (K0 = 0.43) its level ground is plastic from F = 0.398, before
+# the first level; with nu >= 0.37 (K0 >= 0.58; Jaky's K0 = 1 - sin(phi) = 0.66 for
+# phi = 20 deg is nu = 0.40) the ground never yields. Reference: Bishop's simplified
+# method, F_g = 3.39 (associated limit analysis; with psi = 0 a lower collapse factor is
+# expected). With the plain SPH divergence (numerics.kernel_correction: false) the SF is
+# 5.00 / 3.94 / 3.72; with the corrected one 4.25 / 3.48 / 3.23 (2026-12-24).
+# About 5 minutes on one core.
 name: slope-cphi-spacing
 seed: 1
 scene:
@@ -37,6 +38,9 @@ analysis:
   max_factor: 10.0
 numerics:
   artificial_stress: 0.0
+  # The Bonet-Lok corrected divergence: with the plain one a sheared slip band
+  # compresses and gains frictional strength (README "What accuracy costs").
+  kernel_correction: true
   damping: adaptive
   equilibrium_tolerance: 1.0e-4
 run:

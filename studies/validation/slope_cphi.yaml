@@ -34,6 +34,9 @@ analysis:
   max_factor: 10.0
 numerics:
   artificial_stress: 0.0
+  # The Bonet-Lok corrected divergence: with the plain one a sheared slip band
+  # compresses and gains frictional strength (README "What accuracy costs").
+  kernel_correction: true
   damping: adaptive
   equilibrium_tolerance: 1.0e-4
 run:

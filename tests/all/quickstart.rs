@@ -25,7 +25,7 @@ fn quickstart_runs_end_ok_with_levels_that_converge_or_run_away() {
     assert_eq!(status, &["ok", "ok"], "{sf:?}");
     for s in sf {
         let s = s.expect("an ok run has an SF");
-        assert!((3.5..=5.0).contains(&s), "SF {s}: the unfissured slope's is 4.25 (bracket 4.25–4.5)");
+        assert!((3.5..=5.0).contains(&s), "SF {s}: the unfissured slope's is 4.5 (bracket 4.5–4.75)");
     }
     assert_levels_converge_or_run_away(&levels);
 }

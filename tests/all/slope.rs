@@ -105,16 +105,16 @@ fn vertical_cut_stability_number_does_not_depend_on_the_step() {
 }
 
 /// φ > 0: the flat c–φ slope (2:1, φ = 20°, c/γH = 0.05, no foundation) against
-/// Bishop's F_g = 3.39 (bench/bishop.py --fine), approached from above: 4.5 at this
-/// spacing (10 per height), 3.92 at 20 (README "What accuracy costs"). The band is ±7%:
-/// the old associated match with ψ = 0 (a material flowing at φ' = 19.6°, c' = 0.98c)
-/// gave 4.0, outside it.
+/// Bishop's F_g = 3.39 (bench/bishop.py --fine), approached from above: 4.19 at this
+/// spacing (10 per height) with the study's corrected divergence, 3.48 at 20 per height
+/// (ν = 0.45; README "What accuracy costs"). The band is ±6%: the plain divergence's
+/// 4.5 falls outside it.
 #[test]
 fn flat_c_phi_slope_gravity_factor_from_above_bishop() {
     let r = run_study(CPHI, &[COARSE]);
     assert_eq!(r.status(), "ok", "{}", r.outcome.message());
     let sf = r.stability.as_ref().unwrap().sf.unwrap();
-    assert!((4.2..=4.8).contains(&sf), "F_g = {sf} (Bishop 3.39)");
+    assert!((3.95..=4.45).contains(&sf), "F_g = {sf} (Bishop 3.39)");
     assert_bisection(&r, 1.0, 0.5, 0.02);
 }
 
@@ -202,6 +202,43 @@ fn cohesionless_slope_steeper_than_phi_fails_at_tan_phi_over_tan_beta() {
     let (low, high) = (s.sf_low.unwrap(), s.sf_high.unwrap());
     let exact = 35f64.to_radians().tan() / 45f64.to_radians().tan();
     assert!(low <= 1.05 * exact && high >= 0.95 * exact, "bracket [{low}, {high}] against {exact:.3}");
+}
+
+/// The coarse lattice's excess frictional strength is the plain SPH divergence's: once a
+/// slip band shears the lattice, the plain divergence of its isochoric shear is a
+/// compression (`physics::kernel_correction`'s test), which raises the band's pressure
+/// and so its Drucker–Prager strength. At 10 particles per height the cohesionless 45°
+/// slope's strength-reduction bracket is [0.75, 0.775] with the plain divergence, above
+/// tan φ / tan β = 0.700, and [0.70, 0.75) with the Bonet–Lok corrected one, which holds
+/// it (README "What accuracy costs", the flat c–φ slope).
+#[test]
+fn corrected_divergence_removes_the_coarse_frictional_excess() {
+    let bracket = |correct: &str| {
+        let sets = [
+            COARSE,
+            "scene.angle=45",
+            "material.cohesion=0",
+            "material.friction_angle=35",
+            "material.dilation_angle=0",
+            "analysis.method=strength_reduction",
+            "analysis.start=0.4",
+            "analysis.step=0.2",
+            "analysis.tolerance=0.05",
+            "analysis.max_factor=2",
+            correct,
+        ];
+        let r = run_study("studies/validation/slope_60.yaml", &sets);
+        assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+        let s = r.stability.as_ref().unwrap();
+        (s.sf_low.unwrap(), s.sf_high.unwrap())
+    };
+    let exact = 35f64.to_radians().tan() / 45f64.to_radians().tan();
+    // The criterion of the 20-per-height test above: the bracket holds it within 5%.
+    let holds = |(low, high): (f64, f64)| low <= 1.05 * exact && high >= 0.95 * exact;
+    let corrected = bracket("numerics.kernel_correction=true");
+    assert!(holds(corrected), "corrected: bracket {corrected:?} against {exact:.3}");
+    let plain = bracket("numerics.kernel_correction=false");
+    assert!(!holds(plain), "plain: bracket {plain:?} (the excess this test documents) against {exact:.3}");
 }
 
 /// Broken rock under `fracture.damaged: residual` is the cohesionless Mohr–Coulomb
