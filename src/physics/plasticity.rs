@@ -23,6 +23,17 @@ pub struct DruckerPrager {
     pub tension_cutoff: f64,
 }
 
+/// (c/F, atan(tan φ/F), min(ψ, that φ)): a Mohr–Coulomb strength under the
+/// strength-reduction factor F, the dilation capped by the reduced friction.
+#[inline]
+pub fn reduced_strength(cohesion: f64, friction_rad: f64, dilation_rad: f64, factor: f64) -> (f64, f64, f64) {
+    if factor == 1.0 {
+        return (cohesion, friction_rad, dilation_rad);
+    }
+    let phi = (friction_rad.tan() / factor).atan();
+    (cohesion / factor, phi, dilation_rad.min(phi))
+}
+
 /// α = tan θ/√(9 + 12 tan²θ): the potential's α_ψ for a plane-strain dilation angle θ
 /// (and the associated match's α_φ).
 pub fn alpha(angle_rad: f64) -> f64 {
@@ -120,8 +131,8 @@ pub fn level_ground_yield_factor(
         return (w > 0.0).then(|| dp.k_c / (weight * w));
     }
     let at = |f: f64| {
-        let phi = (friction_rad.tan() / f).atan();
-        let dp = DruckerPrager::matched(cohesion / f, phi, dilation_rad.min(phi), f64::INFINITY);
+        let (c, phi, psi) = reduced_strength(cohesion, friction_rad, dilation_rad, f);
+        let dp = DruckerPrager::matched(c, phi, psi, f64::INFINITY);
         per_weight(&dp) * weight - dp.k_c
     };
     // Yielding grows with F; beyond 1e6 it is "never" for any slope.
@@ -281,7 +292,7 @@ mod tests {
         let phi = 30f64.to_radians();
         let associated = DruckerPrager {
             alpha_phi: alpha(phi),
-            k_c: 3.0 * c / 13f64.sqrt(),
+            k_c: 3.0 * c / (9.0 + 12.0 * phi.tan().powi(2)).sqrt(),
             alpha_psi: 0.0,
             tension_cutoff: f64::INFINITY,
         };

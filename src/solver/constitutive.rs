@@ -4,7 +4,7 @@
 use super::Model;
 use crate::physics::fracture::{self, Failure, Strength};
 use crate::physics::joint_contact::Coulomb;
-use crate::physics::plasticity::DruckerPrager;
+use crate::physics::plasticity::{DruckerPrager, reduced_strength};
 use crate::physics::weak_plane;
 use crate::sph::{Particles, State};
 
@@ -31,11 +31,8 @@ impl Constitutive {
 /// Strength of particle i under the strength-reduction factor F: c/F, tan φ/F, σt/F.
 #[inline]
 pub fn reduced(p: &Particles, i: usize, factor: f64) -> (f64, f64, f64, f64) {
-    if factor == 1.0 {
-        return (p.cohesion[i], p.friction[i], p.dilation[i], p.tensile[i]);
-    }
-    let phi = (p.friction[i].tan() / factor).atan();
-    (p.cohesion[i] / factor, phi, p.dilation[i].min(phi), p.tensile[i] / factor)
+    let (c, phi, psi) = reduced_strength(p.cohesion[i], p.friction[i], p.dilation[i], factor);
+    (c, phi, psi, p.tensile[i] / factor)
 }
 
 /// Applies the material correction to solid particle i whose ρ, τ and elastic pressure

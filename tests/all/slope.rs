@@ -19,6 +19,7 @@ use std::sync::OnceLock;
 
 const CUT: &str = "studies/validation/vertical_cut.yaml";
 const CPHI: &str = "studies/validation/slope_cphi.yaml";
+const SLOPE_60: &str = "studies/validation/slope_60.yaml";
 const COARSE: &str = "scene.spacing=1.0";
 
 /// The coarse vertical cut, run once and shared by the tests that read it.
@@ -134,7 +135,7 @@ fn gravity_increase_equals_strength_reduction_for_phi_0() {
 #[test]
 fn cohesionless_slope_flatter_than_phi_is_no_failure() {
     let r = run_study(
-        "studies/validation/slope_60.yaml",
+        SLOPE_60,
         &[
             COARSE,
             "scene.angle=25",
@@ -179,29 +180,36 @@ fn old_failure_keys_name_their_replacement() {
 /// excess strength, README "What accuracy costs").
 #[test]
 fn cohesionless_slope_steeper_than_phi_fails_at_tan_phi_over_tan_beta() {
-    let base = [
-        "scene.spacing=0.5",
-        "scene.angle=45",
-        "material.cohesion=0",
-        "material.friction_angle=35",
-        "material.dilation_angle=0",
-    ];
-    let gi = run_study("studies/validation/slope_60.yaml", &base);
+    let gi = run_study(SLOPE_60, &[&["scene.spacing=0.5"], &COHESIONLESS_45[..]].concat());
     assert_eq!(gi.status(), "unstable_at_start", "{}", gi.outcome.message());
-    let mut sr_sets = base.to_vec();
-    sr_sets.extend([
+    let (low, high) = cohesionless_45_bracket(&["scene.spacing=0.5"]);
+    let exact = tan_phi_over_tan_beta();
+    assert!(low <= 1.05 * exact && high >= 0.95 * exact, "bracket [{low}, {high}] against {exact:.3}");
+}
+
+/// The 60° slope's section turned into a cohesionless 45° slope with φ = 35°, ψ = 0.
+const COHESIONLESS_45: [&str; 4] =
+    ["scene.angle=45", "material.cohesion=0", "material.friction_angle=35", "material.dilation_angle=0"];
+
+/// tan φ / tan β = 0.700 for the cohesionless 45° slope: the infinite slope's SF.
+fn tan_phi_over_tan_beta() -> f64 {
+    35f64.to_radians().tan() / 45f64.to_radians().tan()
+}
+
+/// The strength-reduction bracket (sf_low, sf_high) of the cohesionless 45° slope with
+/// `extra` settings, searched from 0.4 in steps of 0.2 to a tolerance of 0.05.
+fn cohesionless_45_bracket(extra: &[&str]) -> (f64, f64) {
+    let search = [
         "analysis.method=strength_reduction",
         "analysis.start=0.4",
         "analysis.step=0.2",
         "analysis.tolerance=0.05",
         "analysis.max_factor=2",
-    ]);
-    let sr = run_study("studies/validation/slope_60.yaml", &sr_sets);
-    assert_eq!(sr.status(), "ok", "{}", sr.outcome.message());
-    let s = sr.stability.as_ref().unwrap();
-    let (low, high) = (s.sf_low.unwrap(), s.sf_high.unwrap());
-    let exact = 35f64.to_radians().tan() / 45f64.to_radians().tan();
-    assert!(low <= 1.05 * exact && high >= 0.95 * exact, "bracket [{low}, {high}] against {exact:.3}");
+    ];
+    let r = run_study(SLOPE_60, &[&COHESIONLESS_45[..], &search, extra].concat());
+    assert_eq!(r.status(), "ok", "{}", r.outcome.message());
+    let s = r.stability.as_ref().unwrap();
+    (s.sf_low.unwrap(), s.sf_high.unwrap())
 }
 
 /// The coarse lattice's excess frictional strength is the plain SPH divergence's: once a
@@ -213,26 +221,8 @@ fn cohesionless_slope_steeper_than_phi_fails_at_tan_phi_over_tan_beta() {
 /// it (README "What accuracy costs", the flat c–φ slope).
 #[test]
 fn corrected_divergence_removes_the_coarse_frictional_excess() {
-    let bracket = |correct: &str| {
-        let sets = [
-            COARSE,
-            "scene.angle=45",
-            "material.cohesion=0",
-            "material.friction_angle=35",
-            "material.dilation_angle=0",
-            "analysis.method=strength_reduction",
-            "analysis.start=0.4",
-            "analysis.step=0.2",
-            "analysis.tolerance=0.05",
-            "analysis.max_factor=2",
-            correct,
-        ];
-        let r = run_study("studies/validation/slope_60.yaml", &sets);
-        assert_eq!(r.status(), "ok", "{}", r.outcome.message());
-        let s = r.stability.as_ref().unwrap();
-        (s.sf_low.unwrap(), s.sf_high.unwrap())
-    };
-    let exact = 35f64.to_radians().tan() / 45f64.to_radians().tan();
+    let bracket = |correct: &str| cohesionless_45_bracket(&[COARSE, correct]);
+    let exact = tan_phi_over_tan_beta();
     // The criterion of the 20-per-height test above: the bracket holds it within 5%.
     let holds = |(low, high): (f64, f64)| low <= 1.05 * exact && high >= 0.95 * exact;
     let corrected = bracket("numerics.kernel_correction=true");
@@ -264,8 +254,7 @@ fn fully_broken_residual_slope_fails_at_tan_phi_r_over_tan_beta() {
             "analysis.tolerance=0.05".into(),
             "analysis.max_factor=2".into(),
         ];
-        let loaded = load_study(std::path::Path::new("studies/validation/slope_60.yaml"), &sets)
-            .unwrap_or_else(|e| panic!("{e}"));
+        let loaded = load_study(std::path::Path::new(SLOPE_60), &sets).unwrap_or_else(|e| panic!("{e}"));
         let spec = &expand(&loaded).unwrap()[0];
         let mut model = scene::build(&spec.study, spec.seed).expect("scene").model;
         let p = &mut model.particles;
