@@ -167,6 +167,16 @@ impl Solver {
         Pass { model: &self.model, effects: &self.effects, nl: &self.nl, cuts, hourglass, dt: self.dt, intact }
     }
 
+    /// The nonlocal strength's averaging (`None` without one).
+    pub(super) fn nonlocal(&self) -> Option<&NonlocalNeighbours> {
+        self.nonlocal.as_ref()
+    }
+
+    /// Whether a fissure cuts any stored pair.
+    pub(super) fn any_cut(&self) -> bool {
+        self.any_cut
+    }
+
     /// Every pair interacts as intact material (`PairMode::Full`): no fracture model,
     /// or no fissure cuts a pair and no particle is broken (ξ = 1 everywhere).
     fn intact(&self) -> bool {

@@ -13,6 +13,7 @@ pub mod model;
 pub mod nonlocal;
 pub mod nonlocal_blocks;
 pub mod passes;
+pub mod reach;
 pub mod relax;
 pub mod status;
 pub mod terms;

@@ -120,6 +120,34 @@ impl NonlocalNeighbours {
         }
     }
 
+    /// Every particle's averaged stress σ̄ (the form the failures are judged on, without
+    /// the bound); `None` for those that take no part.
+    pub fn averages(&self, model: &Model) -> Vec<Option<[f64; 4]>> {
+        let p = &model.particles;
+        let n = p.len();
+        match &self.averaging {
+            Averaging::Exact { list, .. } => {
+                let samples = exact_samples(p);
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| nonlocal_strength::averaged_stress(i, list.of(i), &samples, self.radius))
+                    .collect()
+            }
+            Averaging::Blocks(blocks) => {
+                let samples = blocks.samples(p, |i| takes_part(p, i));
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| {
+                        if !takes_part(p, i) {
+                            return None;
+                        }
+                        nonlocal_strength::block_average(p.x[i], p.y[i], blocks.seen.of(i), &samples, self.radius)
+                    })
+                    .collect()
+            }
+        }
+    }
+
     /// Intact solid particles whose averaged stress meets Eq. 8 or 9 at their (reduced)
     /// strength, in index order, and how many averages were formed to find them.
     /// Judged on the state after the step's update, before any of this step's failures
@@ -133,13 +161,7 @@ impl NonlocalNeighbours {
         // Per particle: whether its average was formed, and its verdict.
         let found: Vec<(bool, Option<Failure>)> = match &self.averaging {
             Averaging::Exact { list, screen, .. } => {
-                let samples: Vec<Sample> = (0..n)
-                    .into_par_iter()
-                    .map(|i| {
-                        let volume = if takes_part(p, i) { p.mass[i] / p.rho[i] } else { 0.0 };
-                        Sample { x: p.x[i], y: p.y[i], volume, stress: p.stress(i) }
-                    })
-                    .collect();
+                let samples = exact_samples(p);
                 let needs_average = self.needs_average(model, screen);
                 (0..n)
                     .into_par_iter()
@@ -171,6 +193,18 @@ impl NonlocalNeighbours {
         let formed = found.iter().filter(|(formed, _)| *formed).count() as u64;
         (found.into_iter().enumerate().filter_map(|(i, (_, f))| f.map(|f| (i, f))).collect(), formed)
     }
+}
+
+/// The exact average's samples: every particle at its position with its stress and,
+/// when it takes part, its volume.
+fn exact_samples(p: &Particles) -> Vec<Sample> {
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            let volume = if takes_part(p, i) { p.mass[i] / p.rho[i] } else { 0.0 };
+            Sample { x: p.x[i], y: p.y[i], volume, stress: p.stress(i) }
+        })
+        .collect()
 }
 
 /// Drops the pairs a fissure hides from the list (their order otherwise kept).

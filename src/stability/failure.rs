@@ -63,6 +63,9 @@ pub enum StopReason {
     Runaway,
     /// The time step collapsed or a particle's state became invalid.
     Diverged,
+    /// Not relaxed: the last stable state scaled to the level's factor reaches no
+    /// strength (`analysis.elastic_levels: skipped`, `solver::reach`).
+    Elastic,
 }
 
 impl StopReason {
@@ -72,6 +75,7 @@ impl StopReason {
             StopReason::MaxSteps => "max_steps",
             StopReason::Runaway => "runaway",
             StopReason::Diverged => "diverged",
+            StopReason::Elastic => "elastic",
         }
     }
 }

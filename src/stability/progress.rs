@@ -80,6 +80,11 @@ impl<'a> Tracker<'a> {
         }
     }
 
+    /// Whether anyone is shown the levels' end states.
+    pub fn observes_levels(&self) -> bool {
+        self.on_level.is_some()
+    }
+
     /// A judged level begins (the geostatic relaxation is level 0).
     pub fn next_level(&self) {
         self.level.set(self.level.get() + 1);

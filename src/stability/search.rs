@@ -11,13 +11,19 @@
 //! 3. Bisect [sf_low, sf_high], restarting every trial from the last stable state, until
 //!    sf_high − sf_low ≤ `tolerance`. SF = sf_low, the last stable factor (Eq. 13).
 //!
+//! Under `analysis.elastic_levels: skipped` (the default; gravity increase with the
+//! scaled start) a level that the last stable state reaches by scaling alone, with
+//! nothing that has a strength of its own giving way (`solver::reach`), is recorded as
+//! stable without relaxing (`stop_reason` `elastic`): its state *is* the scaled one.
+//! The next level relaxed starts from the last relaxed state, scaled.
+//!
 //! A material that raising gravity cannot fail (elastic; or purely frictional, c = 0 and
 //! no tensile strength, whose stress states scale with g) is reported `no_failure`
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, StopReason, Verdict};
 use super::progress::{LevelObserver, SearchProgress, Tracker, Watch};
-use super::settings::{Analysis, LevelStart};
+use super::settings::{Analysis, ElasticLevels, LevelStart};
 use super::start;
 use crate::solver::constitutive::Constitutive;
 use crate::solver::relax;
@@ -133,6 +139,8 @@ struct Criterion {
     threshold: f64,
     creep: f64,
     scaled_start: bool,
+    /// Whether levels that the state reaches by scaling are skipped (`elastic_level`).
+    skip_elastic: bool,
     max_steps: u64,
 }
 
@@ -235,6 +243,70 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     (lvl, verdict, outcome.divergence.map(|d| d.message))
 }
 
+/// A skipped level's factor must stay this fraction below the reach of the state it is
+/// scaled from (the state is only relaxed to the equilibrium tolerance).
+const ELASTIC_MARGIN: f64 = 0.01;
+
+/// How far the state the solver holds scales (`Solver::elastic_reach`), worked out once
+/// per state: `reach` is cleared whenever the state changes.
+fn reach_of(solver: &Solver, reach: &mut Option<f64>) -> f64 {
+    *reach.get_or_insert_with(|| solver.elastic_reach())
+}
+
+/// Level f without relaxing, when the state the solver holds (at factor F) scaled by
+/// f/F reaches no strength (`solver::reach`, with [`ELASTIC_MARGIN`]): its row, the state
+/// left as it is (the next level relaxed is scaled from it). `None` when f must be
+/// relaxed.
+fn elastic_level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker, reach: &mut Option<f64>) -> Option<Level> {
+    let from = solver.model.gravity_factor;
+    if !c.skip_elastic || from <= 0.0 || f < from || f * (1.0 + ELASTIC_MARGIN) > from * reach_of(solver, reach) {
+        return None;
+    }
+    let started = Instant::now();
+    let r = f / from;
+    t.next_level();
+    t.judged(f, true);
+    let n = solver.model.monitors.len();
+    let disp: Vec<[f64; 2]> = (0..n).map(|k| solver.monitor_displacement(k)).map(|d| [r * d[0], r * d[1]]).collect();
+    // The inelastic displacement of the state scaled, as a relaxed level that did not
+    // move would report it (its jump is the scaling's, `level`).
+    let crest_inelastic = match c.reference(solver) {
+        Some(u_el) if n > 0 => failure::inelastic(solver.monitor_displacement(0), u_el),
+        _ => 0.0,
+    };
+    let ratio = solver.unbalanced_force_ratio();
+    let at_rest = solver.unbalanced_force_at_rest();
+    let (tensile, shear) = crack_counts(solver);
+    let lvl = Level {
+        factor: f,
+        start_factor: from,
+        steps: 0,
+        converged: true,
+        stable: true,
+        stop_reason: StopReason::Elastic,
+        start_unbalanced_force_ratio: ratio,
+        unbalanced_force_ratio: ratio,
+        unbalanced_force_ratio_at_rest: at_rest.field,
+        unbalanced_force_ratio_at_rest_particles: at_rest.particles,
+        crest_inelastic,
+        monitor_dx: disp.iter().map(|d| d[0]).collect(),
+        monitor_dy: disp.iter().map(|d| d[1]).collect(),
+        kinetic_energy: 0.0,
+        cracks_tensile: tensile,
+        cracks_shear: shear,
+        wall_seconds: started.elapsed().as_secs_f64(),
+    };
+    t.report(f, (0, solver.step), (crest_inelastic, c.threshold), true);
+    if t.observes_levels() {
+        let mut scaled = solver.clone();
+        start::scale_state(&mut scaled, r);
+        scaled.model.gravity_factor = f;
+        scaled.state_changed();
+        t.level_end(&scaled, &lvl);
+    }
+    Some(lvl)
+}
+
 /// The elastic geostatic state under the starting factor (level 0 of the search):
 /// relaxed with the material limits off and `analysis.geostatic_damping`, which are then
 /// put back; `criterion` learns the elastic crest displacement. Some(message) if the
@@ -270,6 +342,7 @@ pub fn relax_geostatic(solver: &mut Solver, analysis: &Analysis, max_steps: u64)
         threshold: f64::INFINITY,
         creep: f64::INFINITY,
         scaled_start: false,
+        skip_elastic: false,
         max_steps,
     };
     let quiet = |_: &SearchProgress| {};
@@ -311,17 +384,26 @@ pub fn search_observed(
         threshold: analysis.collapse_displacement * height,
         creep: analysis.creep_displacement * height,
         scaled_start: analysis.level_start == LevelStart::Scaled,
+        skip_elastic: kind == FactorKind::Gravity
+            && analysis.level_start == LevelStart::Scaled
+            && analysis.elastic_levels == ElasticLevels::Skipped,
         max_steps,
     };
     let diverged = geostatic(solver, analysis, &mut criterion, &tracker);
     let geostatic_steps = solver.step;
     let geostatic_seconds = started.elapsed().as_secs_f64();
+    // How far the state the solver holds scales; cleared whenever that state changes.
+    let mut reach = None;
     let (first, verdict, diverged_first) = match diverged {
         Some(d) => (None, Verdict::Failed, Some(d)),
-        None => {
-            let (l, v, d) = level(solver, analysis.start, &criterion, &tracker);
-            (Some(l), v, d)
-        }
+        None => match elastic_level(solver, analysis.start, &criterion, &tracker, &mut reach) {
+            Some(l) => (Some(l), Verdict::Stable, None),
+            None => {
+                reach = None;
+                let (l, v, d) = level(solver, analysis.start, &criterion, &tracker);
+                (Some(l), v, d)
+            }
+        },
     };
     let diverged = diverged_first;
     let mut levels: Vec<Level> = first.into_iter().collect();
@@ -386,12 +468,22 @@ pub fn search_observed(
     let mut high = None;
     let mut f = (low + analysis.step).min(analysis.max_factor);
     while high.is_none() {
-        let (lvl, verdict, diverged) = level(solver, f, &criterion, &tracker);
+        let (lvl, verdict, diverged) = match elastic_level(solver, f, &criterion, &tracker, &mut reach) {
+            // The solver keeps the state it is scaled from, which stays `low_state`.
+            Some(lvl) => (lvl, Verdict::Stable, None),
+            None => {
+                reach = None;
+                level(solver, f, &criterion, &tracker)
+            }
+        };
+        let relaxed = lvl.stop_reason != StopReason::Elastic;
         levels.push(lvl);
         match verdict {
             Verdict::Stable => {
                 low = f;
-                low_state = solver.clone();
+                if relaxed {
+                    low_state = solver.clone();
+                }
                 if f >= analysis.max_factor {
                     return result(
                         RunStatus::NoFailure,
@@ -416,12 +508,19 @@ pub fn search_observed(
     while high - low > analysis.tolerance {
         let mid = 0.5 * (low + high);
         go_back(solver, low_state.clone());
-        let (lvl, verdict, diverged) = level(solver, mid, &criterion, &tracker);
+        reach = None;
+        let (lvl, verdict, diverged) = match elastic_level(solver, mid, &criterion, &tracker, &mut reach) {
+            Some(lvl) => (lvl, Verdict::Stable, None),
+            None => level(solver, mid, &criterion, &tracker),
+        };
+        let relaxed = lvl.stop_reason != StopReason::Elastic;
         levels.push(lvl);
         match verdict {
             Verdict::Stable => {
                 low = mid;
-                low_state = solver.clone();
+                if relaxed {
+                    low_state = solver.clone();
+                }
             }
             Verdict::Failed => {
                 high = mid;

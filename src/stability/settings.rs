@@ -36,6 +36,11 @@ pub struct Analysis {
     /// `previous` (the last stable state as it is, a sudden load step).
     #[serde(default)]
     pub level_start: LevelStart,
+    /// Gravity levels that the last stable state reaches by scaling alone (nothing with
+    /// a strength of its own gives way below them, `solver::reach`): `skipped`, recorded
+    /// as stable without relaxing (`stop_reason` `elastic`), or `relaxed` like any other.
+    #[serde(default)]
+    pub elastic_levels: ElasticLevels,
     /// Damping of the elastic geostatic relaxation (the levels use `numerics.damping`):
     /// kinetic by default, the fastest for an elastic body (README "Cost of a safety
     /// factor").
@@ -63,6 +68,15 @@ pub enum LevelStart {
     #[default]
     Scaled,
     Previous,
+}
+
+/// See [`Analysis::elastic_levels`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ElasticLevels {
+    #[default]
+    Skipped,
+    Relaxed,
 }
 
 fn default_start() -> f64 {

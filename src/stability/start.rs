@@ -10,7 +10,16 @@
 //!   broken particles included (up to the geometric nonlinearity of the moved
 //!   positions, which is of the order of the strain).
 //! * **Compatibility**: displacements are scaled alike everywhere, so no particle tears
-//!   away from its neighbours (scaling only the elastic ones would).
+//!   away from its neighbours (scaling only the elastic ones would). What is scaled is
+//!   the body's displacement, the kernel average of each particle's (Shepard, over its
+//!   solid neighbours); the rest, the zero-energy (checkerboard) part that carries no
+//!   stress, is kept as it is. Scaling that part too moved neighbours against each other
+//!   by (r − 1) times it, and a pair force is its stress over dx, so that the
+//!   out-of-balance force grew like (H/dx)·(r − 1) times the rough strain: condition A2
+//!   replicate 0 at 6 m (2026-12-24, one thread, same SF 2.906) started its levels at an
+//!   unbalanced-force ratio of 0.0039 and now 0.0022, its level steps 7,210 → 6,590
+//!   (elastic levels 30–390 → 30–130), and a jump from F = 1 to 2.5
+//!   (`analysis.elastic_levels`) 0.0217 → 0.0102, 1,570 → 210 steps.
 //! * **Admissibility** is what scaling can break: an elastic particle's rσ is exactly
 //!   its new state (linear elasticity under gravity), but a particle on the yield
 //!   surface (or a brittle one close to its strength) is pushed outside it. We let the
@@ -72,6 +81,7 @@ pub const MAX_SHIFT: f64 = 0.1;
 #[allow(clippy::needless_range_loop)] // i indexes a dozen per-particle fields
 pub fn scale_state(solver: &mut Solver, r: f64) {
     let rough = rough_velocity(solver);
+    let rough_u = rough_displacement(solver);
     let eos = solver.model.eos;
     let max_shift = MAX_SHIFT * solver.model.dx;
     let p = &mut solver.model.particles;
@@ -82,11 +92,13 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
             continue;
         }
         if solid {
-            let (ux, uy) = (p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]);
+            // The body's (smooth) displacement scales, its zero-energy part stays.
+            let [rx, ry] = rough_u[i];
+            let (ux, uy) = (p.x[i] - p.x_ref[i] - rx, p.y[i] - p.y_ref[i] - ry);
             let shift = (r - 1.0) * (ux * ux + uy * uy).sqrt();
             let s = if shift > max_shift { 1.0 + (r - 1.0) * max_shift / shift } else { r };
-            p.x[i] = p.x_ref[i] + s * ux;
-            p.y[i] = p.y_ref[i] + s * uy;
+            p.x[i] = p.x_ref[i] + s * ux + rx;
+            p.y[i] = p.y_ref[i] + s * uy + ry;
             p.vx[i] = r * rough[i][0];
             p.vy[i] = r * rough[i][1];
         }
@@ -100,6 +112,20 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
     if let Some(jc) = solver.model.joints.as_mut() {
         jc.scale_history(r);
     }
+}
+
+/// Each solid particle's displacement less its Shepard average over its solid
+/// neighbours (as [`rough_velocity`]): the zero-energy part of the displacement.
+pub fn rough_displacement(solver: &Solver) -> Vec<[f64; 2]> {
+    let p = &solver.model.particles;
+    let (kernel, nl) = (&solver.model.kernel, &solver.nl);
+    map_particles(p.len(), |i| {
+        if p.kind[i] != Kind::Solid {
+            return [0.0; 2];
+        }
+        let mean = shepard::solid_average(p, kernel, nl, i, |j| [p.x[j] - p.x_ref[j], p.y[j] - p.y_ref[j]]);
+        [p.x[i] - p.x_ref[i] - mean[0], p.y[i] - p.y_ref[i] - mean[1]]
+    })
 }
 
 /// Each solid particle's velocity less its Shepard average over its solid neighbours
@@ -124,7 +150,8 @@ mod tests {
     /// A uniform velocity (the body moving) starts the level at rest; a checkerboard
     /// (−1)^(i+j) on the lattice (a zero-energy mode) is kept, scaled by r, in the
     /// plate's interior (more than a kernel support from its edges, where the pattern is
-    /// not balanced), to 1%.
+    /// not balanced), to 1%. A uniform strain scales by r, a checkerboard displacement
+    /// stays as it is.
     #[test]
     fn the_body_s_motion_starts_at_rest_and_a_checkerboard_goes_on() {
         let study = crate::run::bench::plate_study(4_000);
@@ -151,11 +178,21 @@ mod tests {
             solver.model.particles.vx[i] = 0.3 + 0.01 * sign[i];
             solver.model.particles.vy[i] = -0.2;
         }
+        // The displacement alike: a uniform strain (the body's) and a checkerboard.
+        let (strain, bump) = (1e-4, 1e-3 * dx);
+        for &i in &solid {
+            let q = &mut solver.model.particles;
+            q.x[i] = q.x_ref[i] * (1.0 + strain) + bump * sign[i];
+            q.y[i] = q.y_ref[i];
+        }
         scale_state(&mut solver, 1.5);
         let p = &solver.model.particles;
         for &i in &interior {
             assert!((p.vx[i] - 1.5 * 0.01 * sign[i]).abs() < 1.5e-4, "vx {} at {i}", p.vx[i]);
             assert!(p.vy[i].abs() < 1e-12, "vy {} at {i}", p.vy[i]);
+            // The strain scales by 1.5, the checkerboard stays (to 1% of it).
+            let expected = p.x_ref[i] * (1.0 + 1.5 * strain) + bump * sign[i];
+            assert!((p.x[i] - expected).abs() < 1e-2 * bump, "x off by {:e} at {i}", p.x[i] - expected);
         }
     }
 }

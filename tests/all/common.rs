@@ -68,11 +68,12 @@ pub fn sweep(study: &str, dir: &Path, overrides: &[&str]) -> (Table, Table) {
     (runs, levels)
 }
 
-/// Every level converged or ran away: no verdict from a relaxation that ran out of steps.
+/// Every level converged, ran away or needed no relaxation (`elastic`): no verdict from a
+/// relaxation that ran out of steps.
 pub fn assert_levels_converge_or_run_away(levels: &Table) {
     let Some(ColumnData::Str(reasons)) = levels.column("stop_reason") else { panic!("stop_reason column") };
     assert!(
-        reasons.iter().all(|r| r == "converged" || r == "runaway"),
+        reasons.iter().all(|r| r == "converged" || r == "runaway" || r == "elastic"),
         "every level converges or runs away: {reasons:?}"
     );
 }
