@@ -81,6 +81,7 @@ pub fn levels(
         t.add(format!("{}_dy", m.name), ColumnData::F64(l.iter().map(|x| x.monitor_dy[k]).collect()))?;
     }
     t.add("kinetic_energy", ColumnData::F64(l.iter().map(|x| x.kinetic_energy).collect()))?;
+    t.add("damping_coefficient", ColumnData::F64(l.iter().map(|x| x.damping_coefficient).collect()))?;
     t.add("cracks_tensile", ColumnData::U64(l.iter().map(|x| x.cracks_tensile).collect()))?;
     t.add("cracks_shear", ColumnData::U64(l.iter().map(|x| x.cracks_shear).collect()))?;
     t.add("wall_seconds", ColumnData::F64(l.iter().map(|x| x.wall_seconds).collect()))?;

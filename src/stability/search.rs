@@ -66,6 +66,9 @@ pub struct Level {
     pub monitor_dx: Vec<f64>,
     pub monitor_dy: Vec<f64>,
     pub kinetic_energy: f64,
+    /// The damping coefficient c at the level's end (1/s; adaptive: 2ω̂, the Rayleigh
+    /// estimate of the lowest frequency); 0 for a level not relaxed.
+    pub damping_coefficient: f64,
     pub cracks_tensile: u64,
     pub cracks_shear: u64,
     pub wall_seconds: f64,
@@ -235,6 +238,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: solver.kinetic_energy(),
+        damping_coefficient: solver.damping_coefficient(),
         cracks_tensile: tensile,
         cracks_shear: shear,
         wall_seconds: started.elapsed().as_secs_f64(),
@@ -292,6 +296,7 @@ fn elastic_level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker, reach:
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: 0.0,
+        damping_coefficient: 0.0,
         cracks_tensile: tensile,
         cracks_shear: shear,
         wall_seconds: started.elapsed().as_secs_f64(),

@@ -74,6 +74,11 @@ analysis:
   step: 0.25
   tolerance: 0.05
   max_factor: 5.0
+  # A collapse is called once the crest has moved 0.002 H (0.89 m): stable levels of this
+  # rock slope move at most 1.2 cm, its collapses pass 10 m, and the default 0.02 H (set
+  # by soil slopes) costs a failing level sqrt(10) times the steps (README "Cost of a
+  # safety factor").
+  collapse_displacement: 0.002
 numerics:
   artificial_stress: 0.0
   damping: adaptive
