@@ -172,6 +172,12 @@ impl Solver {
         self.nonlocal.as_ref()
     }
 
+    /// Whether the k-th stored pair (i, j) interacts as intact rock (no fissure cuts it,
+    /// no crack breaks it: `PairMode::Full`).
+    pub fn pair_is_intact(&self, k: usize, i: usize, j: usize) -> bool {
+        self.pass().mode(k, i, j) == crate::physics::fracture::PairMode::Full
+    }
+
     /// Whether a fissure cuts any stored pair.
     pub(super) fn any_cut(&self) -> bool {
         self.any_cut

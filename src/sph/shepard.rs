@@ -15,14 +15,28 @@ pub fn solid_average(
     i: usize,
     f: impl Fn(usize) -> [f64; 2],
 ) -> [f64; 2] {
+    solid_average_over(p, kernel, nl, i, |_, _| true, f)
+}
+
+/// [`solid_average`] over the neighbours j, the k-th stored pairs, that `keep(k, j)`
+/// accepts (e.g. those no fissure or crack separates from i).
+#[inline]
+pub fn solid_average_over(
+    p: &Particles,
+    kernel: &Kernel,
+    nl: &NeighbourList,
+    i: usize,
+    keep: impl Fn(usize, usize) -> bool,
+    f: impl Fn(usize) -> [f64; 2],
+) -> [f64; 2] {
     let support2 = kernel.support().powi(2);
     let w0 = kernel.w(0.0) * p.mass[i] / p.rho[i];
     let fi = f(i);
     let (mut sum, mut weight) = ([w0 * fi[0], w0 * fi[1]], w0);
-    for &j in &nl.indices[nl.offsets[i]..nl.offsets[i + 1]] {
-        let j = j as usize;
+    for k in nl.offsets[i]..nl.offsets[i + 1] {
+        let j = nl.indices[k] as usize;
         let r2 = (p.x[i] - p.x[j]).powi(2) + (p.y[i] - p.y[j]).powi(2);
-        if p.kind[j] != Kind::Solid || r2 >= support2 {
+        if p.kind[j] != Kind::Solid || r2 >= support2 || !keep(k, j) {
             continue;
         }
         let (w, fj) = (kernel.w(r2.sqrt()) * p.mass[j] / p.rho[j], f(j));

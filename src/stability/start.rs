@@ -114,8 +114,9 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
     }
 }
 
-/// Each solid particle's displacement less its Shepard average over its solid
-/// neighbours (as [`rough_velocity`]): the zero-energy part of the displacement.
+/// Each solid particle's displacement less its Shepard average over the solid
+/// neighbours it is intact with (as [`rough_velocity`], but not across a fissure or a
+/// crack): the zero-energy part of the displacement.
 pub fn rough_displacement(solver: &Solver) -> Vec<[f64; 2]> {
     let p = &solver.model.particles;
     let (kernel, nl) = (&solver.model.kernel, &solver.nl);
@@ -123,7 +124,10 @@ pub fn rough_displacement(solver: &Solver) -> Vec<[f64; 2]> {
         if p.kind[i] != Kind::Solid {
             return [0.0; 2];
         }
-        let mean = shepard::solid_average(p, kernel, nl, i, |j| [p.x[j] - p.x_ref[j], p.y[j] - p.y_ref[j]]);
+        // Over intact pairs only: slip on a fissure or across a crack is the body's
+        // displacement, not a zero-energy mode, and must scale with the rest.
+        let keep = |k: usize, j: usize| solver.pair_is_intact(k, i, j);
+        let mean = shepard::solid_average_over(p, kernel, nl, i, keep, |j| [p.x[j] - p.x_ref[j], p.y[j] - p.y_ref[j]]);
         [p.x[i] - p.x_ref[i] - mean[0], p.y[i] - p.y_ref[i] - mean[1]]
     })
 }
