@@ -116,7 +116,7 @@ fn apply_return(s: [f64; 4], p: &mut [f64], txx: &mut f64, tyy: &mut f64, txy: &
 /// (reduced by the strength-reduction factor), ψ = 0, no tension. `None` for any other
 /// particle.
 #[inline]
-fn held_strength(model: &Model, i: usize) -> Option<DruckerPrager> {
+pub fn held_strength(model: &Model, i: usize) -> Option<DruckerPrager> {
     let p = &model.particles;
     if !p.is_broken(i) || !model.fracture.is_some_and(|f| f.keeps_residual_strength()) {
         return None;

@@ -114,9 +114,8 @@ impl Solver {
             }
             if p.is_broken(i) {
                 // Broken and holding its residual friction (ξ = 1): cohesionless.
-                let tan_phi = m.joints.as_ref().map_or(p.friction[i].tan(), |j| j.residual.tan_phi);
-                let dp = DruckerPrager::matched(0.0, (tan_phi / f).atan(), 0.0, 0.0);
-                let held_now = held(state, dp.return_map(p.bulk[i], p.shear[i], state).0);
+                let held_now = constitutive::held_strength(m, i)
+                    .is_none_or(|dp| held(state, dp.return_map(p.bulk[i], p.shear[i], state).0));
                 return if held_now { reach } else { 1.0 };
             }
             match m.constitutive {
@@ -134,13 +133,9 @@ impl Solver {
                     reach.min(r)
                 }
                 Constitutive::Brittle => {
-                    let stress = match &averaged {
-                        Some(a) => match a[i] {
-                            Some(s) => s,
-                            None => return reach,
-                        },
-                        None => p.stress(i),
-                    };
+                    // The stress Eq. 8–9 judge: averaged under a nonlocal strength (None
+                    // when the particle takes no part in the averages).
+                    let Some(stress) = averaged.as_ref().map_or(Some(p.stress(i)), |a| a[i]) else { return reach };
                     let strength = constitutive::brittle_strength(m, i);
                     reach.min(ray(|r| fracture::criterion(scaled(stress, r), &strength).is_none()))
                 }

@@ -116,20 +116,12 @@ pub fn scale_state(solver: &mut Solver, r: f64) {
 
 /// Each solid particle's displacement less its Shepard average over the solid
 /// neighbours it is intact with (as [`rough_velocity`], but not across a fissure or a
-/// crack): the zero-energy part of the displacement.
+/// crack): the zero-energy part of the displacement. Over intact pairs only, because
+/// slip on a fissure or across a crack is the body's displacement, not a zero-energy
+/// mode, and must scale with the rest.
 pub fn rough_displacement(solver: &Solver) -> Vec<[f64; 2]> {
     let p = &solver.model.particles;
-    let (kernel, nl) = (&solver.model.kernel, &solver.nl);
-    map_particles(p.len(), |i| {
-        if p.kind[i] != Kind::Solid {
-            return [0.0; 2];
-        }
-        // Over intact pairs only: slip on a fissure or across a crack is the body's
-        // displacement, not a zero-energy mode, and must scale with the rest.
-        let keep = |k: usize, j: usize| solver.pair_is_intact(k, i, j);
-        let mean = shepard::solid_average_over(p, kernel, nl, i, keep, |j| [p.x[j] - p.x_ref[j], p.y[j] - p.y_ref[j]]);
-        [p.x[i] - p.x_ref[i] - mean[0], p.y[i] - p.y_ref[i] - mean[1]]
-    })
+    departure(solver, |k, i, j| solver.pair_is_intact(k, i, j), |j| [p.x[j] - p.x_ref[j], p.y[j] - p.y_ref[j]])
 }
 
 /// Each solid particle's velocity less its Shepard average over its solid neighbours
@@ -137,13 +129,25 @@ pub fn rough_displacement(solver: &Solver) -> Vec<[f64; 2]> {
 /// body's, the zero-energy modes. Zero for walls. Gathered per particle in list order.
 pub fn rough_velocity(solver: &Solver) -> Vec<[f64; 2]> {
     let p = &solver.model.particles;
+    departure(solver, |_, _, _| true, |j| [p.vx[j], p.vy[j]])
+}
+
+/// `field(i)` less its Shepard average over the solid neighbours j (the k-th stored
+/// pairs) that `keep(k, i, j)` accepts, for every solid particle; zero for walls.
+fn departure(
+    solver: &Solver,
+    keep: impl Fn(usize, usize, usize) -> bool + Sync,
+    field: impl Fn(usize) -> [f64; 2] + Sync,
+) -> Vec<[f64; 2]> {
+    let p = &solver.model.particles;
     let (kernel, nl) = (&solver.model.kernel, &solver.nl);
     map_particles(p.len(), |i| {
         if p.kind[i] != Kind::Solid {
             return [0.0; 2];
         }
-        let mean = shepard::solid_average(p, kernel, nl, i, |j| [p.vx[j], p.vy[j]]);
-        [p.vx[i] - mean[0], p.vy[i] - mean[1]]
+        let mean = shepard::solid_average_over(p, kernel, nl, i, |k, j| keep(k, i, j), &field);
+        let own = field(i);
+        [own[0] - mean[0], own[1] - mean[1]]
     })
 }
 
