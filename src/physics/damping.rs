@@ -7,9 +7,18 @@
 //!   acceleration since the start (adaptive dynamic relaxation, Underwood 1983).
 //! * `Kinetic`: all velocities are zeroed whenever the kinetic energy has peaked.
 //! * `Viscous`: a fixed coefficient.
+//! * `Local`: Cundall's local non-viscous damping (Cundall 1987; the static solver of
+//!   Itasca's FLAC and PFC): every velocity component is kicked by the unbalanced
+//!   acceleration less a fraction α of its magnitude against the motion,
+//!   a − α|a| sgn(v). The damping force is a fraction of the out-of-balance force, not
+//!   of the velocity, so it does not depend on a frequency: a region flowing plastically
+//!   or a block sliding on a joint (whose stiffness, and with it the Rayleigh ω̂ of the
+//!   adaptive form, is near zero) is damped as much as an elastic mode, and at
+//!   equilibrium it vanishes with the force. A body that keeps an unbalanced force
+//!   (a collapse) still accelerates, at (1 − α) of its rate when it moves one way.
 //!
 //! Velocities are updated semi-implicitly, v ← (v + ½dt·a)/(1 + ½dt·c), which is stable
-//! for any c ≥ 0.
+//! for any c ≥ 0; the local form, |α|a|| ≤ |a|, cannot overshoot either.
 
 use crate::sph::{Kind, Particles, reduce};
 use serde::{Deserialize, Serialize};
@@ -18,6 +27,20 @@ use serde::{Deserialize, Serialize};
 #[inline]
 pub fn damped_kick(v: f64, a: f64, half_dt: f64, c: f64) -> f64 {
     (v + half_dt * a) / (1.0 + half_dt * c)
+}
+
+/// Half kick with local damping: v + ½dt·(a − α|a| sgn(v)), sgn(0) = 0 (a particle at
+/// rest is not damped: the damping never starts a motion).
+#[inline]
+pub fn local_kick(v: f64, a: f64, half_dt: f64, alpha: f64) -> f64 {
+    let damping = if v > 0.0 {
+        alpha * a.abs()
+    } else if v < 0.0 {
+        -alpha * a.abs()
+    } else {
+        0.0
+    };
+    v + half_dt * (a - damping)
 }
 
 /// ω̂ from the Rayleigh-quotient sums, clamped to [omega_min, omega_max]; `None` while
@@ -48,6 +71,19 @@ pub enum Damping {
     Kinetic,
     /// Mass-proportional viscous damping with a fixed coefficient (1/s).
     Viscous { coefficient: f64 },
+    /// Cundall's local damping: a fraction `fraction` (0 < α < 1; Itasca's default 0.8)
+    /// of each particle's unbalanced force, against its velocity.
+    Local { fraction: f64 },
+}
+
+impl Damping {
+    /// The local damping's fraction α, if that is the policy.
+    pub fn local_fraction(self) -> Option<f64> {
+        match self {
+            Damping::Local { fraction } => Some(fraction),
+            _ => None,
+        }
+    }
 }
 
 /// The damping policy of a run: the current coefficient c and what the adaptive and
@@ -89,10 +125,16 @@ impl Damper {
         self.coefficient = match self.policy {
             Damping::None => 0.0,
             Damping::Viscous { coefficient } => coefficient,
-            Damping::Kinetic => 0.0,
+            Damping::Kinetic | Damping::Local { .. } => 0.0,
             // First guess: a quarter wave across the body, fixed–free.
             Damping::Adaptive => 2.0 * std::f64::consts::PI * body.wave_speed / (4.0 * body.length),
         };
+    }
+
+    /// The local damping's fraction α while relaxing (`None` for the other policies and
+    /// after `end`: a dynamic run is never locally damped).
+    pub fn local_fraction(&self) -> Option<f64> {
+        self.reference.as_ref().and(self.policy.local_fraction())
     }
 
     /// Ends quasi-static damping (dynamic runs): only an explicit viscous one stays.
@@ -170,12 +212,48 @@ pub fn effect_name(policy: Damping) -> Option<&'static str> {
         Damping::Adaptive => Some("damping_adaptive"),
         Damping::Kinetic => Some("damping_kinetic"),
         Damping::Viscous { .. } => Some("damping_viscous"),
+        Damping::Local { .. } => Some("damping_local"),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Local damping (α = 0.8) brings one oscillator to rest, like critical viscous
+    /// damping, and a body under a constant unbalanced force still accelerates, at
+    /// (1 − α) of its undamped rate: it slows a collapse but never hides one.
+    #[test]
+    fn local_damping_settles_an_oscillator_and_lets_a_collapse_run() {
+        let (k, alpha) = (400.0f64, 0.8);
+        let dt = 0.01 / k.sqrt();
+        let (mut x, mut v) = (1.0f64, 0.0f64);
+        let mut a = -k * x;
+        let mut steps = 0;
+        while (x.abs() > 1e-6 || v.abs() > 1e-6 * k.sqrt()) && steps < 100_000 {
+            v = local_kick(v, a, 0.5 * dt, alpha);
+            x += dt * v;
+            a = -k * x;
+            v = local_kick(v, a, 0.5 * dt, alpha);
+            steps += 1;
+        }
+        // Energy: ½k A'²(1 + α) = ½k A²(1 − α) over each half cycle, which keeps
+        // √((1 − α)/(1 + α)) = 1/3 of the amplitude and lasts 1.49 undamped half periods:
+        // 1e-6 after 12.6 half cycles, 9.4 periods (one period is 628 steps here).
+        // (Critical viscous damping needs 2.7 for one mode; the local form's gain is where
+        // no single frequency describes the motion.)
+        assert!((8 * 628..11 * 628).contains(&steps), "{steps} steps, x = {x}");
+        // Constant force g: v = (1 − α) g t.
+        let (g, mut v) = (9.81f64, 0.0f64);
+        for _ in 0..1000 {
+            v = local_kick(v, g, 0.5 * dt, alpha);
+            v = local_kick(v, g, 0.5 * dt, alpha);
+        }
+        let t = 1000.0 * dt;
+        assert!((v - (1.0 - alpha) * g * t).abs() < 1e-3 * g * t, "{v} against {}", (1.0 - alpha) * g * t);
+        // At rest without force nothing starts.
+        assert_eq!(local_kick(0.0, 0.0, 0.5 * dt, alpha), 0.0);
+    }
 
     /// One oscillator m ü + k u = 0: the Rayleigh quotient of any displacement is k/m,
     /// and critical damping c = 2ω brings it to rest without overshoot.

@@ -494,6 +494,7 @@ impl Solver {
 
     fn kick(&mut self, half: f64) {
         let c = self.damper.coefficient;
+        let local = self.damper.local_fraction();
         let p = &mut self.model.particles;
         let (acc, dashpot) = (&self.acc, &self.dashpot);
         (p.vx.par_iter_mut(), p.vy.par_iter_mut(), p.kind.par_iter()).into_par_iter().enumerate().for_each(
@@ -504,8 +505,13 @@ impl Solver {
                     } else {
                         [acc[i][0] + dashpot[i][0], acc[i][1] + dashpot[i][1]]
                     };
-                    *vx = damping::damped_kick(*vx, ax, half, c);
-                    *vy = damping::damped_kick(*vy, ay, half, c);
+                    if let Some(alpha) = local {
+                        *vx = damping::local_kick(*vx, ax, half, alpha);
+                        *vy = damping::local_kick(*vy, ay, half, alpha);
+                    } else {
+                        *vx = damping::damped_kick(*vx, ax, half, c);
+                        *vy = damping::damped_kick(*vy, ay, half, c);
+                    }
                 }
             },
         );

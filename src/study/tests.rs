@@ -255,6 +255,10 @@ fn sections_are_range_checked() {
             "studies/t.yaml:14: numerics.hourglass_viscosity = 1.5 is out of range: allowed 0 ≤ β_HG ≤ 1",
         ),
         (
+            "numerics: {damping: {local: {fraction: 1.2}}}\n",
+            "studies/t.yaml:14: numerics.damping.local.fraction = 1.2 is out of range: allowed 0 < α < 1",
+        ),
+        (
             "numerics:\n  artificial_viscosity: {alpha: -1, beta: 1}\n",
             "studies/t.yaml:15: numerics.artificial_viscosity.alpha = -1 is out of range: allowed α ≥ 0",
         ),

@@ -88,6 +88,9 @@ fn check_numerics(c: &mut Checker, n: &Numerics) {
     if let Damping::Viscous { coefficient } = n.damping {
         c.range("numerics.damping.viscous.coefficient", coefficient, B::Closed(0.0), B::Free, "c", "1/s");
     }
+    if let Damping::Local { fraction } = n.damping {
+        c.range("numerics.damping.local.fraction", fraction, B::Open(0.0), B::Open(1.0), "α", "");
+    }
     c.range("numerics.equilibrium_tolerance", n.equilibrium_tolerance, B::Open(0.0), B::Open(1.0), "tol", "");
 }
 
@@ -135,6 +138,9 @@ fn check_analysis(c: &mut Checker, a: &Analysis, s: &Study) {
     }
     if let Damping::Viscous { coefficient } = a.geostatic_damping {
         c.range("analysis.geostatic_damping.viscous.coefficient", coefficient, B::Closed(0.0), B::Free, "c", "1/s");
+    }
+    if let Damping::Local { fraction } = a.geostatic_damping {
+        c.range("analysis.geostatic_damping.local.fraction", fraction, B::Open(0.0), B::Open(1.0), "α", "");
     }
     if a.failure_displacement.is_some() {
         c.fail(
