@@ -79,6 +79,13 @@ pub fn build(s: &SlopeScene, material: &Elastic, support: f64) -> Geometry {
     let (x1, y1) = (lattice::snap(x0, x1, dx), lattice::snap(y0, y1, dx));
     let mut p = Particles::default();
     fill_rect(&mut p, None, (x0, x1), (y0, y1), dx, material, |x, y| inside(&poly, x, y));
+    // The right wall goes where the last column of particles ends: when the width is an
+    // odd number of half spacings the snapped lattice's last cell centre lies on the
+    // outline, outside it, and a wall at the snapped end would stand a spacing away
+    // from the body and over no column at all (at 2 m the paper slope, 509 m wide, had
+    // no right wall and spread out through it).
+    let last_column = (0..p.len()).map(|i| p.x[i]).fold(x0, f64::max);
+    let x1 = lattice::snap(x0, last_column + 0.5 * dx, dx);
     let height_at = |x: f64| -> f64 {
         (0..p.len()).filter(|&i| (p.x[i] - x).abs() < 0.6 * dx).map(|i| p.y[i] + 0.5 * dx).fold(y0, f64::max)
     };
@@ -200,6 +207,26 @@ mod tests {
             .abs()
             / 2.0;
         assert!((area - (35.0 * 15.0 - 50.0 - 100.0)).abs() < 1e-9, "{area}");
+    }
+
+    /// The right roller stands one spacing from the last column of particles and over
+    /// the whole right side, whatever the spacing: at 2 m the paper's section (509 m
+    /// wide, 254.5 spacings) had no right wall at all.
+    #[test]
+    fn the_right_wall_holds_the_whole_right_side_at_every_spacing() {
+        let poly = vec![[0.0, 0.0], [509.0, 0.0], [509.0, 486.0], [310.0, 486.0], [60.0, 40.0], [0.0, 40.0]];
+        for dx in [6.0, 3.0, 2.0, 1.07] {
+            let s = SlopeScene { spacing: dx, polygon: Some(poly.clone()), ..scene(45.0) };
+            let p = build(&s, &Elastic::new(2600.0, 1e10, 0.25), 1.3).particles;
+            let solid = |i: &usize| p.kind[*i] == Kind::Solid;
+            let last = (0..p.len()).filter(solid).map(|i| p.x[i]).fold(f64::MIN, f64::max);
+            let right_wall: Vec<usize> =
+                (0..p.len()).filter(|&i| p.kind[i] == Kind::Wall && p.x[i] > last && p.y[i] > 0.0).collect();
+            let nearest = right_wall.iter().map(|&i| p.x[i]).fold(f64::MAX, f64::min);
+            assert!((nearest - last - dx).abs() < 1e-9, "dx {dx}: wall at {nearest}, last column at {last}");
+            let top = right_wall.iter().map(|&i| p.y[i]).fold(f64::MIN, f64::max);
+            assert!(top > 486.0 - 1.5 * dx, "dx {dx}: the right wall reaches {top} of 486 m");
+        }
     }
 
     #[test]
