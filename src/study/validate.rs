@@ -75,6 +75,20 @@ fn check_name(c: &mut Checker, name: &str) {
     }
 }
 
+/// The parameters of a damping policy given at `key` (`numerics.damping`,
+/// `analysis.geostatic_damping`).
+fn check_damping(c: &mut Checker, key: &str, d: Damping) {
+    match d {
+        Damping::Viscous { coefficient } => {
+            c.range(&format!("{key}.viscous.coefficient"), coefficient, B::Closed(0.0), B::Free, "c", "1/s");
+        }
+        Damping::Local { fraction } => {
+            c.range(&format!("{key}.local.fraction"), fraction, B::Open(0.0), B::Open(1.0), "α", "");
+        }
+        Damping::None | Damping::Adaptive | Damping::Kinetic => {}
+    }
+}
+
 fn check_numerics(c: &mut Checker, n: &Numerics) {
     c.range("numerics.cfl", n.cfl, B::Open(0.0), B::Closed(1.0), "C", "");
     let av = &n.artificial_viscosity;
@@ -85,12 +99,7 @@ fn check_numerics(c: &mut Checker, n: &Numerics) {
     c.range("numerics.hourglass", n.hourglass, B::Closed(0.0), B::Closed(1000.0), "α_HG", "");
     c.range("numerics.hourglass_viscosity", n.hourglass_viscosity, B::Closed(0.0), B::Closed(1.0), "β_HG", "");
     c.range("numerics.artificial_stress_exponent", n.artificial_stress_exponent, B::Open(0.0), B::Free, "n", "");
-    if let Damping::Viscous { coefficient } = n.damping {
-        c.range("numerics.damping.viscous.coefficient", coefficient, B::Closed(0.0), B::Free, "c", "1/s");
-    }
-    if let Damping::Local { fraction } = n.damping {
-        c.range("numerics.damping.local.fraction", fraction, B::Open(0.0), B::Open(1.0), "α", "");
-    }
+    check_damping(c, "numerics.damping", n.damping);
     c.range("numerics.equilibrium_tolerance", n.equilibrium_tolerance, B::Open(0.0), B::Open(1.0), "tol", "");
 }
 
@@ -136,12 +145,7 @@ fn check_analysis(c: &mut Checker, a: &Analysis, s: &Study) {
     if let Some(tol) = a.geostatic_tolerance {
         c.range("analysis.geostatic_tolerance", tol, B::Open(0.0), B::Open(1.0), "tol", "");
     }
-    if let Damping::Viscous { coefficient } = a.geostatic_damping {
-        c.range("analysis.geostatic_damping.viscous.coefficient", coefficient, B::Closed(0.0), B::Free, "c", "1/s");
-    }
-    if let Damping::Local { fraction } = a.geostatic_damping {
-        c.range("analysis.geostatic_damping.local.fraction", fraction, B::Open(0.0), B::Open(1.0), "α", "");
-    }
+    check_damping(c, "analysis.geostatic_damping", a.geostatic_damping);
     if a.failure_displacement.is_some() {
         c.fail(
             "analysis.failure_displacement",
