@@ -3,7 +3,63 @@
 
 use super::search::Level;
 use crate::solver::Solver;
+use crate::sph::Kind;
 use std::cell::Cell;
+
+/// Why a level has not ended yet: how far the body is from the equilibrium test
+/// (`solver::relax`: both figures must fall below 1) and where it moves fastest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Balance {
+    /// Unbalanced-force ratio over `numerics.equilibrium_tolerance`.
+    pub forces: f64,
+    /// Kinetic over strain energy of the body, over the same tolerance.
+    pub motion: f64,
+    /// The fastest particle of the body (debris left out): position (m) and speed (m/s).
+    pub fastest: ([f64; 2], f64),
+}
+
+impl Balance {
+    /// The solver's body now, against its own tolerance.
+    pub fn of(solver: &Solver) -> Balance {
+        let tol = solver.model.equilibrium_tolerance;
+        let p = &solver.model.particles;
+        let debris = solver.debris();
+        let mut fastest = ([0.0; 2], 0.0);
+        for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid && !debris[i]) {
+            let speed = p.vx[i].hypot(p.vy[i]);
+            // Strictly faster: the first of equals (lowest index) is the one named.
+            if speed > fastest.1 {
+                fastest = ([p.x[i], p.y[i]], speed);
+            }
+        }
+        let energy = solver.strain_energy();
+        let motion = if energy > 0.0 { solver.body_kinetic_energy() / energy } else { 0.0 };
+        Balance { forces: solver.unbalanced_force_ratio() / tol, motion: motion / tol, fastest }
+    }
+
+    fn describe(&self) -> String {
+        let ([x, y], v) = self.fastest;
+        let speed = if v >= 0.1 { format!("{v:.2} m/s") } else { format!("{:.2} cm/s", 100.0 * v) };
+        format!(
+            "forces at {} and motion at {} the tolerance, fastest {speed} at ({x:.0}, {y:.0}) m",
+            times(self.forces),
+            times(self.motion)
+        )
+    }
+}
+
+/// 2.3×, 0.41×, 120×, < 0.01×.
+fn times(r: f64) -> String {
+    if r < 0.01 {
+        "< 0.01×".to_string()
+    } else if r >= 10.0 {
+        format!("{r:.0}×")
+    } else if r >= 1.0 {
+        format!("{r:.1}×")
+    } else {
+        format!("{r:.2}×")
+    }
+}
 
 /// The state of a running search: sent every few hundred steps of a level and when a
 /// level ends.
@@ -25,6 +81,8 @@ pub struct SearchProgress {
     pub failed: Option<f64>,
     /// The level has ended (and its verdict is in `stable` / `failed`).
     pub level_done: bool,
+    /// While the level runs: how far from equilibrium it is and where it moves.
+    pub balance: Option<Balance>,
 }
 
 impl SearchProgress {
@@ -41,6 +99,8 @@ impl SearchProgress {
         }
         if self.level_done {
             s += ", done";
+        } else if let Some(b) = &self.balance {
+            s += &format!(" ({})", b.describe());
         }
         match (self.stable, self.failed) {
             (Some(lo), Some(hi)) => s += &format!("; SF in [{lo}, {hi})"),
@@ -98,8 +158,15 @@ impl<'a> Tracker<'a> {
         }
     }
 
-    /// Sends the state of the level at factor `factor`.
-    pub fn report(&self, factor: f64, (level_steps, steps): (u64, u64), (crest, threshold): (f64, f64), done: bool) {
+    /// Sends the state of the level at factor `factor` (`balance` while it runs).
+    pub fn report(
+        &self,
+        factor: f64,
+        (level_steps, steps): (u64, u64),
+        (crest, threshold): (f64, f64),
+        done: bool,
+        balance: Option<Balance>,
+    ) {
         (self.watch)(&SearchProgress {
             level: self.level.get(),
             factor,
@@ -110,6 +177,7 @@ impl<'a> Tracker<'a> {
             stable: self.stable.get(),
             failed: self.failed.get(),
             level_done: done,
+            balance,
         });
     }
 }
@@ -120,25 +188,31 @@ mod tests {
     use std::sync::Mutex;
 
     /// The bracket narrows as levels are judged, and the line says what a user needs:
-    /// level, factor, steps, crest against the threshold, the bracket.
+    /// level, factor, steps, crest against the threshold, while a level runs how far it
+    /// is from equilibrium and where it moves, the bracket.
     #[test]
     fn tracker_reports_level_and_bracket() {
         let seen = Mutex::new(Vec::new());
         let watch = |p: &SearchProgress| seen.lock().unwrap().push(*p);
         let t = Tracker::observed(&watch, None);
-        t.report(1.0, (500, 500), (0.0, 0.0), true);
+        let moving = Balance { forces: 23.4, motion: 0.412, fastest: ([165.2, 204.7], 0.0123) };
+        t.report(1.0, (500, 500), (0.0, 0.0), true, None);
         t.next_level();
         t.judged(1.0, true);
         t.next_level();
-        t.report(1.5, (300, 1800), (0.004, 0.16), false);
+        t.report(1.5, (300, 1800), (0.004, 0.16), false, Some(moving));
         t.judged(1.5, false);
-        t.report(1.5, (900, 2400), (0.2, 0.16), true);
+        t.report(1.5, (900, 2400), (0.2, 0.16), true, None);
         t.next_level();
         t.judged(1.25, true);
-        t.report(1.25, (700, 3100), (0.002, 0.16), true);
+        t.report(1.25, (700, 3100), (0.002, 0.16), true, None);
         let seen = seen.into_inner().unwrap();
         assert_eq!(seen[0].describe(), "geostatic, F = 1.000: 500 steps, done");
-        assert_eq!(seen[1].describe(), "level 2, F = 1.500: 300 steps, crest at 2.5% of collapse; SF ≥ 1");
+        assert_eq!(
+            seen[1].describe(),
+            "level 2, F = 1.500: 300 steps, crest at 2.5% of collapse (forces at 23× and motion at 0.41× \
+             the tolerance, fastest 1.23 cm/s at (165, 205) m); SF ≥ 1"
+        );
         assert_eq!(
             seen[2].describe(),
             "level 2, F = 1.500: 900 steps, crest at 125% of collapse, done; SF in [1, 1.5)"

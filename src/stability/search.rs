@@ -22,7 +22,7 @@
 //! (sf = `max_factor`) as soon as the first level is stable, without stepping there.
 
 use super::failure::{self, StopReason, Verdict};
-use super::progress::{LevelObserver, SearchProgress, Tracker, Watch};
+use super::progress::{Balance, LevelObserver, SearchProgress, Tracker, Watch};
 use super::settings::{Analysis, ElasticLevels, LevelStart};
 use super::start;
 use crate::solver::constitutive::Constitutive;
@@ -192,7 +192,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         |s| {
             let d = delta(s);
             trace.push(d);
-            t.report(f, (s.step - step0, s.step), (d, c.threshold), false);
+            t.report(f, (s.step - step0, s.step), (d, c.threshold), false, Some(Balance::of(s)));
         },
         // Past the collapse threshold the verdict is in: stop rather than follow the
         // collapse (which only costs time, and can collapse the time step as the debris
@@ -218,7 +218,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         t.judged(f, verdict == Verdict::Stable);
     }
     let crest_inelastic = trace.iter().copied().fold(0.0, f64::max);
-    t.report(f, (solver.step - step0, solver.step), (crest_inelastic, c.threshold), true);
+    t.report(f, (solver.step - step0, solver.step), (crest_inelastic, c.threshold), true, None);
     let (tensile, shear) = crack_counts(solver);
     let at_rest = solver.unbalanced_force_at_rest();
     let n = solver.model.monitors.len();
@@ -301,7 +301,7 @@ fn elastic_level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker, reach:
         cracks_shear: shear,
         wall_seconds: started.elapsed().as_secs_f64(),
     };
-    t.report(f, (0, solver.step), (crest_inelastic, c.threshold), true);
+    t.report(f, (0, solver.step), (crest_inelastic, c.threshold), true, None);
     if t.observes_levels() {
         let mut scaled = solver.clone();
         start::scale_state(&mut scaled, r);
