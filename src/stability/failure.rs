@@ -23,9 +23,10 @@
 //! 1. δ exceeded d during the level, *whether or not the relaxation converged* (SPH
 //!    follows large deformation: a collapsing slope slumps into a flatter heap that is
 //!    in equilibrium again; the relaxation stops as soon as δ > d, `runaway`); or
-//! 2. the relaxation did not converge within `run.max_steps` and the crest is still
-//!    moving without slowing down: Δ₄ > c and Δ₄ ≥ 0.9·Δ₃ (Griffiths & Lane 1999:
-//!    non-convergence with growing displacement);
+//! 2. the relaxation did not converge within `run.max_steps` (or within
+//!    `analysis.creep_window` of simulated time, where a study sets one) and the crest
+//!    is still moving without slowing down: Δ₄ > c and Δ₄ ≥ 0.9·Δ₃ (Griffiths & Lane
+//!    1999: non-convergence with growing displacement);
 //!
 //! and it diverged (`stability::search`). Otherwise it is **stable**.
 //!
@@ -59,6 +60,8 @@ pub enum StopReason {
     Converged,
     /// `run.max_steps` reached without equilibrium.
     MaxSteps,
+    /// `analysis.creep_window` of simulated time passed without equilibrium.
+    CreepWindow,
     /// The crest's non-elastic displacement passed the collapse threshold.
     Runaway,
     /// The time step collapsed or a particle's state became invalid.
@@ -73,6 +76,7 @@ impl StopReason {
         match self {
             StopReason::Converged => "converged",
             StopReason::MaxSteps => "max_steps",
+            StopReason::CreepWindow => "creep_window",
             StopReason::Runaway => "runaway",
             StopReason::Diverged => "diverged",
             StopReason::Elastic => "elastic",

@@ -141,6 +141,8 @@ struct Criterion {
     /// d and c of `failure`, in metres.
     threshold: f64,
     creep: f64,
+    /// `analysis.creep_window` (s): how long a judged level may run without converging.
+    window: Option<f64>,
     scaled_start: bool,
     /// Whether levels that the state reaches by scaling are skipped (`elastic_level`).
     skip_elastic: bool,
@@ -185,10 +187,19 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     let delta = |s: &Solver| (raw(s, reference) - jump).max(0.0);
     let mut trace = Vec::new();
     let mut runaway = false;
+    // A judged level with a creep window ends when that much simulated time has passed,
+    // sampled about 200 times over it (at the level's first time step) as a
+    // `run.max_steps` relaxation is over its steps.
+    let window = c.window.filter(|_| judged);
+    let (t0, mut windowed) = (solver.time, false);
+    let every = match window {
+        Some(w) => ((w / solver.dt / 200.0) as u64).clamp(1, (c.max_steps / 200).max(1)),
+        None => (c.max_steps / 200).max(1),
+    };
     let outcome = relax::relax_while(
         solver,
         c.max_steps,
-        (c.max_steps / 200).max(1),
+        every,
         |s| {
             let d = delta(s);
             trace.push(d);
@@ -199,7 +210,8 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         // piles up).
         |s| {
             runaway = delta(s) > c.threshold;
-            !runaway
+            windowed = window.is_some_and(|w| s.time - t0 >= w);
+            !runaway && !windowed
         },
     );
     let (verdict, stop_reason) = if outcome.divergence.is_some() {
@@ -209,6 +221,8 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
             StopReason::Converged
         } else if runaway {
             StopReason::Runaway
+        } else if windowed {
+            StopReason::CreepWindow
         } else {
             StopReason::MaxSteps
         };
@@ -346,6 +360,7 @@ pub fn relax_geostatic(solver: &mut Solver, analysis: &Analysis, max_steps: u64)
         elastic: None,
         threshold: f64::INFINITY,
         creep: f64::INFINITY,
+        window: None,
         scaled_start: false,
         skip_elastic: false,
         max_steps,
@@ -388,6 +403,7 @@ pub fn search_observed(
         elastic: None,
         threshold: analysis.collapse_displacement * height,
         creep: analysis.creep_displacement * height,
+        window: analysis.creep_window,
         scaled_start: analysis.level_start == LevelStart::Scaled,
         skip_elastic: kind == FactorKind::Gravity
             && analysis.level_start == LevelStart::Scaled

@@ -31,6 +31,12 @@ pub struct Analysis {
     /// the relaxation and at least 0.9 times as much as in the quarter before.
     #[serde(default = "default_creep_displacement")]
     pub creep_displacement: f64,
+    /// Simulated time (s) after which a level that has neither converged nor collapsed
+    /// stops and is judged by the creep rule (`creep_displacement`) on what it did in
+    /// that time; absent: it runs to `run.max_steps`, a number of steps whose physical
+    /// time shrinks with the spacing (README "Known gaps").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub creep_window: Option<f64>,
     /// How a level starts: `scaled` (the last stable state with displacement and
     /// stress scaled by F_new/F_old, in equilibrium under the new gravity) or
     /// `previous` (the last stable state as it is, a sudden load step).

@@ -142,6 +142,9 @@ fn check_analysis(c: &mut Checker, a: &Analysis, s: &Study) {
         "creep",
         "slope heights",
     );
+    if let Some(w) = a.creep_window {
+        c.range("analysis.creep_window", w, B::Open(0.0), B::Free, "window", "s of simulated time");
+    }
     if let Some(tol) = a.geostatic_tolerance {
         c.range("analysis.geostatic_tolerance", tol, B::Open(0.0), B::Open(1.0), "tol", "");
     }

@@ -434,3 +434,41 @@ fn equilibrium_at_rest_is_stricter_than_the_net_force() {
     let p = (&solver.model.particles, &untouched.model.particles);
     assert!(p.0.x == p.1.x && p.0.y == p.1.y && p.0.vx == p.1.vx && p.0.txy == p.1.txy);
 }
+
+/// `analysis.creep_window` is simulated time, not a number of steps: a level that has
+/// not converged by then stops (`creep_window`) after the same simulated time at every
+/// spacing, so at half the spacing (half the time step) after about twice the steps, and
+/// is judged by the creep rule (the cut at F = 2, far below its SF, is only settling:
+/// stable). Without the key the same level runs on until it converges. A window of 0 is
+/// refused with the key and its range.
+#[test]
+fn creep_window_is_simulated_time_not_steps() {
+    let one_level = ["analysis.start=2.0", "analysis.max_factor=2.001"];
+    let first = |spacing: &str, extra: &[&str]| {
+        let sets: Vec<&str> = [spacing].iter().chain(&one_level).chain(extra).copied().collect();
+        let r = run_study(CUT, &sets);
+        r.stability.expect("a stability analysis").levels[0].clone()
+    };
+    let free = first(COARSE, &[]);
+    assert_eq!(free.stop_reason.name(), "converged", "{free:?}");
+    let window = ["analysis.creep_window=0.5"];
+    let (coarse, fine) = (first(COARSE, &window), first("scene.spacing=0.5", &window));
+    for l in [&coarse, &fine] {
+        assert_eq!(l.stop_reason.name(), "creep_window", "{l:?}");
+        assert!(l.stable && !l.converged, "{l:?}");
+    }
+    assert!(coarse.steps < free.steps, "window {} steps, converged after {}", coarse.steps, free.steps);
+    let ratio = fine.steps as f64 / coarse.steps as f64;
+    assert!((1.7..2.3).contains(&ratio), "{} steps at 0.5 m against {} at 1 m", fine.steps, coarse.steps);
+
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_iksph"))
+        .args(["run", CUT, "--quiet", "--out"])
+        .arg(std::env::temp_dir().join(format!("iksph-creep-window-{}", std::process::id())))
+        .args(["--set", "analysis.creep_window=0"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("analysis.creep_window") && err.contains("out of range"), "{err}");
+}
