@@ -75,7 +75,8 @@ pub fn levels(
             "unbalanced_force_ratio_at_rest_particles",
             ColumnData::F64(l.iter().map(|x| x.unbalanced_force_ratio_at_rest_particles).collect()),
         )?
-        .push("crest_inelastic", ColumnData::F64(l.iter().map(|x| x.crest_inelastic).collect()))?;
+        .push("crest_inelastic", ColumnData::F64(l.iter().map(|x| x.crest_inelastic).collect()))?
+        .push("mechanism_inelastic", ColumnData::F64(l.iter().map(|x| x.mechanism_inelastic).collect()))?;
     for (k, m) in monitors.iter().enumerate() {
         t.add(format!("{}_dx", m.name), ColumnData::F64(l.iter().map(|x| x.monitor_dx[k]).collect()))?;
         t.add(format!("{}_dy", m.name), ColumnData::F64(l.iter().map(|x| x.monitor_dy[k]).collect()))?;

@@ -105,6 +105,29 @@ pub fn judge(converged: bool, trace: &[f64], threshold: f64, creep: f64) -> Verd
     if last > creep && last >= NOT_SLOWING * previous { Verdict::Failed } else { Verdict::Stable }
 }
 
+/// The share of the body's mass whose inelastic displacement the mechanism measure
+/// reads ([`mass_quantile`]): 1%, a region of the section (about 1,600 m² of condition
+/// A's 160,000), so that a few loose particles do not count and a sliding block does,
+/// at every spacing.
+pub const MECHANISM_FRACTION: f64 = 0.01;
+
+/// The inelastic displacement δ_i = |u_i − u_el,i| that `fraction` of the body's mass
+/// exceeds, from (δ_i, mass_i) pairs: where the body moves, whether the crest shows it or
+/// not (a mechanism in the face below the crest moves metres while the crest edge moves
+/// centimetres). 0 for an empty body.
+pub fn mass_quantile(mut samples: Vec<(f64, f64)>, fraction: f64) -> f64 {
+    let total: f64 = samples.iter().map(|s| s.1).sum();
+    samples.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+    let mut mass = 0.0;
+    for (delta, m) in samples {
+        mass += m;
+        if mass >= fraction * total {
+            return delta;
+        }
+    }
+    0.0
+}
+
 /// δ = |u − u_el| for the crest displacement `u` and its elastic reference `u_el`.
 pub fn inelastic(u: [f64; 2], u_el: [f64; 2]) -> f64 {
     ((u[0] - u_el[0]).powi(2) + (u[1] - u_el[1]).powi(2)).sqrt()
@@ -128,6 +151,27 @@ mod tests {
         // Not converged, steady but negligible creep: stable.
         let slow: Vec<f64> = (0..100).map(|k| k as f64 * 1e-5).collect();
         assert_eq!(judge(false, &slow, 2.0, 0.05), Verdict::Stable);
+    }
+
+    #[test]
+    fn the_mechanism_is_what_a_share_of_the_mass_exceeds() {
+        // 1,000 equal particles moving 0, 1, ..., 999 mm: 1% of the mass (10 particles)
+        // exceeds 990 mm.
+        let ramp: Vec<(f64, f64)> = (0..1000).map(|k| (k as f64 * 1e-3, 2.0)).collect();
+        assert!((mass_quantile(ramp, 0.01) - 0.990).abs() < 1e-12);
+        // One loose particle far away does not make a mechanism...
+        let mut loose: Vec<(f64, f64)> = (0..1000).map(|_| (0.001, 1.0)).collect();
+        loose[17].0 = 50.0;
+        assert_eq!(mass_quantile(loose.clone(), 0.01), 0.001);
+        // ...a block of 2% of the mass does, and heavier particles count for more.
+        for p in loose.iter_mut().take(20) {
+            p.0 = 3.0;
+        }
+        assert_eq!(mass_quantile(loose, 0.01), 3.0);
+        let heavy = vec![(5.0, 1.0), (1.0, 99.0)];
+        assert_eq!(mass_quantile(heavy.clone(), 0.01), 5.0);
+        assert_eq!(mass_quantile(heavy, 0.02), 1.0);
+        assert_eq!(mass_quantile(Vec::new(), 0.01), 0.0);
     }
 
     #[test]

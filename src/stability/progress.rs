@@ -76,6 +76,8 @@ pub struct SearchProgress {
     /// against (m); both 0 without a crest monitor.
     pub crest_inelastic: f64,
     pub threshold: f64,
+    /// The mechanism measure (`failure::mass_quantile`), against the same threshold.
+    pub mechanism_inelastic: f64,
     /// The highest stable and the lowest failed factor so far.
     pub stable: Option<f64>,
     pub failed: Option<f64>,
@@ -86,7 +88,8 @@ pub struct SearchProgress {
 }
 
 impl SearchProgress {
-    /// One line, e.g. `level 4, F = 2.250: 1200 steps, crest at 12% of collapse; SF in [2, 2.5)`.
+    /// One line, e.g. `level 4, F = 2.250: 1200 steps, crest at 12% and mechanism at 20% of
+    /// collapse; SF in [2, 2.5)`.
     pub fn describe(&self) -> String {
         let mut s = match self.level {
             0 => format!("geostatic, F = {:.3}: {} steps", self.factor, self.level_steps),
@@ -95,7 +98,9 @@ impl SearchProgress {
         if self.threshold > 0.0 && self.level > 0 {
             let pct = 100.0 * self.crest_inelastic / self.threshold;
             let digits = if pct < 10.0 { 1 } else { 0 };
-            s += &format!(", crest at {pct:.digits$}% of collapse");
+            let m = 100.0 * self.mechanism_inelastic / self.threshold;
+            let m_digits = if m < 10.0 { 1 } else { 0 };
+            s += &format!(", crest at {pct:.digits$}% and mechanism at {m:.m_digits$}% of collapse");
         }
         if self.level_done {
             s += ", done";
@@ -163,7 +168,7 @@ impl<'a> Tracker<'a> {
         &self,
         factor: f64,
         (level_steps, steps): (u64, u64),
-        (crest, threshold): (f64, f64),
+        (crest, mechanism, threshold): (f64, f64, f64),
         done: bool,
         balance: Option<Balance>,
     ) {
@@ -173,6 +178,7 @@ impl<'a> Tracker<'a> {
             level_steps,
             steps,
             crest_inelastic: crest,
+            mechanism_inelastic: mechanism,
             threshold,
             stable: self.stable.get(),
             failed: self.failed.get(),
@@ -196,26 +202,26 @@ mod tests {
         let watch = |p: &SearchProgress| seen.lock().unwrap().push(*p);
         let t = Tracker::observed(&watch, None);
         let moving = Balance { forces: 23.4, motion: 0.412, fastest: ([165.2, 204.7], 0.0123) };
-        t.report(1.0, (500, 500), (0.0, 0.0), true, None);
+        t.report(1.0, (500, 500), (0.0, 0.0, 0.0), true, None);
         t.next_level();
         t.judged(1.0, true);
         t.next_level();
-        t.report(1.5, (300, 1800), (0.004, 0.16), false, Some(moving));
+        t.report(1.5, (300, 1800), (0.004, 0.02, 0.16), false, Some(moving));
         t.judged(1.5, false);
-        t.report(1.5, (900, 2400), (0.2, 0.16), true, None);
+        t.report(1.5, (900, 2400), (0.2, 0.24, 0.16), true, None);
         t.next_level();
         t.judged(1.25, true);
-        t.report(1.25, (700, 3100), (0.002, 0.16), true, None);
+        t.report(1.25, (700, 3100), (0.002, 0.0, 0.16), true, None);
         let seen = seen.into_inner().unwrap();
         assert_eq!(seen[0].describe(), "geostatic, F = 1.000: 500 steps, done");
         assert_eq!(
             seen[1].describe(),
-            "level 2, F = 1.500: 300 steps, crest at 2.5% of collapse (forces at 23× and motion at 0.41× \
+            "level 2, F = 1.500: 300 steps, crest at 2.5% and mechanism at 12% of collapse (forces at 23× and motion at 0.41× \
              the tolerance, fastest 1.23 cm/s at (165, 205) m); SF ≥ 1"
         );
         assert_eq!(
             seen[2].describe(),
-            "level 2, F = 1.500: 900 steps, crest at 125% of collapse, done; SF in [1, 1.5)"
+            "level 2, F = 1.500: 900 steps, crest at 125% and mechanism at 150% of collapse, done; SF in [1, 1.5)"
         );
         assert_eq!((seen[3].stable, seen[3].failed, seen[3].level), (Some(1.25), Some(1.5), 3));
     }

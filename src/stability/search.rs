@@ -23,7 +23,7 @@
 
 use super::failure::{self, StopReason, Verdict};
 use super::progress::{Balance, LevelObserver, SearchProgress, Tracker, Watch};
-use super::settings::{Analysis, ElasticLevels, LevelStart};
+use super::settings::{Analysis, ElasticLevels, LevelStart, Mechanism};
 use super::start;
 use crate::solver::constitutive::Constitutive;
 use crate::solver::relax;
@@ -63,6 +63,9 @@ pub struct Level {
     pub unbalanced_force_ratio_at_rest_particles: f64,
     /// Largest non-elastic crest displacement δ during the level (m, `failure`).
     pub crest_inelastic: f64,
+    /// Largest inelastic displacement that 1% of the body's mass exceeded during the
+    /// level (m, `failure::mass_quantile`): where the body moves, crest or not.
+    pub mechanism_inelastic: f64,
     pub monitor_dx: Vec<f64>,
     pub monitor_dy: Vec<f64>,
     pub kinetic_energy: f64,
@@ -138,6 +141,10 @@ struct Criterion {
     /// Crest displacement of the elastic geostatic state and its gravity factor; `None`
     /// during the geostatic relaxation itself (nothing is judged then).
     elastic: Option<([f64; 2], f64)>,
+    /// Every particle's displacement in that state (empty before it).
+    elastic_field: Vec<[f64; 2]>,
+    /// Whether the mechanism measure fails a level too (`analysis.mechanism`).
+    judge_mechanism: bool,
     /// d and c of `failure`, in metres.
     threshold: f64,
     creep: f64,
@@ -156,6 +163,27 @@ impl Criterion {
         let r = solver.model.gravity_factor / f0;
         Some([u[0] * r, u[1] * r])
     }
+
+    /// The mechanism measure of the solver's state against the elastic field at its
+    /// gravity factor (`failure::mass_quantile`); 0 before the geostatic state exists.
+    fn mechanism(&self, solver: &Solver) -> f64 {
+        let Some((_, f0)) = self.elastic else { return 0.0 };
+        if self.elastic_field.is_empty() {
+            return 0.0;
+        }
+        let r = solver.model.gravity_factor / f0;
+        let p = &solver.model.particles;
+        let debris = solver.debris();
+        let samples = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Solid && !debris[i])
+            .map(|i| {
+                let u = [p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]];
+                let e = self.elastic_field[i];
+                (failure::inelastic(u, [e[0] * r, e[1] * r]), p.mass[i])
+            })
+            .collect();
+        failure::mass_quantile(samples, failure::MECHANISM_FRACTION)
+    }
 }
 
 /// Starts from the solver's current state (scaled to f where that applies), relaxes at
@@ -172,6 +200,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     let raw =
         |s: &Solver, u_el: Option<[f64; 2]>| u_el.map_or(0.0, |u| failure::inelastic(s.monitor_displacement(crest), u));
     let before = raw(solver, if has_monitor { c.reference(solver) } else { None });
+    let mechanism_before = c.mechanism(solver);
     if c.scaled_start && c.kind == FactorKind::Gravity && c.elastic.is_some() && start_factor > 0.0 {
         start::scale_state(solver, f / start_factor);
     }
@@ -185,6 +214,12 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     // the inelastic part by r too); not movement of this level (stability::failure).
     let jump = (raw(solver, reference) - before).max(0.0);
     let delta = |s: &Solver| (raw(s, reference) - jump).max(0.0);
+    // The same for the mechanism measure; judged (`analysis.mechanism`), the level's δ
+    // is the larger of the two.
+    let mechanism_jump = (c.mechanism(solver) - mechanism_before).max(0.0);
+    let mechanism = |s: &Solver| (c.mechanism(s) - mechanism_jump).max(0.0);
+    let mut crest_inelastic: f64 = 0.0;
+    let mut mechanism_inelastic: f64 = 0.0;
     let mut trace = Vec::new();
     let mut runaway = false;
     // A judged level with a creep window ends when that much simulated time has passed,
@@ -201,15 +236,18 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         c.max_steps,
         every,
         |s| {
-            let d = delta(s);
-            trace.push(d);
-            t.report(f, (s.step - step0, s.step), (d, c.threshold), false, Some(Balance::of(s)));
+            let (d, m) = (delta(s), mechanism(s));
+            crest_inelastic = crest_inelastic.max(d);
+            mechanism_inelastic = mechanism_inelastic.max(m);
+            trace.push(if c.judge_mechanism { d.max(m) } else { d });
+            t.report(f, (s.step - step0, s.step), (d, m, c.threshold), false, Some(Balance::of(s)));
         },
         // Past the collapse threshold the verdict is in: stop rather than follow the
         // collapse (which only costs time, and can collapse the time step as the debris
         // piles up).
         |s| {
-            runaway = delta(s) > c.threshold;
+            let d = delta(s);
+            runaway = (if c.judge_mechanism { d.max(mechanism(s)) } else { d }) > c.threshold;
             windowed = window.is_some_and(|w| s.time - t0 >= w);
             !runaway && !windowed
         },
@@ -231,8 +269,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     if judged {
         t.judged(f, verdict == Verdict::Stable);
     }
-    let crest_inelastic = trace.iter().copied().fold(0.0, f64::max);
-    t.report(f, (solver.step - step0, solver.step), (crest_inelastic, c.threshold), true, None);
+    t.report(f, (solver.step - step0, solver.step), (crest_inelastic, mechanism_inelastic, c.threshold), true, None);
     let (tensile, shear) = crack_counts(solver);
     let at_rest = solver.unbalanced_force_at_rest();
     let n = solver.model.monitors.len();
@@ -249,6 +286,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
         unbalanced_force_ratio_at_rest: at_rest.field,
         unbalanced_force_ratio_at_rest_particles: at_rest.particles,
         crest_inelastic,
+        mechanism_inelastic,
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: solver.kinetic_energy(),
@@ -288,6 +326,7 @@ fn elastic_level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker, reach:
     let disp: Vec<[f64; 2]> = (0..n).map(|k| solver.monitor_displacement(k)).map(|d| [r * d[0], r * d[1]]).collect();
     // The inelastic displacement of the state scaled, as a relaxed level that did not
     // move would report it (its jump is the scaling's, `level`).
+    let mechanism_inelastic = c.mechanism(solver);
     let crest_inelastic = match c.reference(solver) {
         Some(u_el) if n > 0 => failure::inelastic(solver.monitor_displacement(0), u_el),
         _ => 0.0,
@@ -307,6 +346,7 @@ fn elastic_level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker, reach:
         unbalanced_force_ratio_at_rest: at_rest.field,
         unbalanced_force_ratio_at_rest_particles: at_rest.particles,
         crest_inelastic,
+        mechanism_inelastic,
         monitor_dx: disp.iter().map(|d| d[0]).collect(),
         monitor_dy: disp.iter().map(|d| d[1]).collect(),
         kinetic_energy: 0.0,
@@ -315,7 +355,7 @@ fn elastic_level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker, reach:
         cracks_shear: shear,
         wall_seconds: started.elapsed().as_secs_f64(),
     };
-    t.report(f, (0, solver.step), (crest_inelastic, c.threshold), true, None);
+    t.report(f, (0, solver.step), (crest_inelastic, mechanism_inelastic, c.threshold), true, None);
     if t.observes_levels() {
         let mut scaled = solver.clone();
         start::scale_state(&mut scaled, r);
@@ -347,6 +387,8 @@ fn geostatic(solver: &mut Solver, analysis: &Analysis, criterion: &mut Criterion
     solver.model.material_limits = true;
     if !solver.model.monitors.is_empty() {
         criterion.elastic = Some((solver.monitor_displacement(0), solver.model.gravity_factor));
+        let p = &solver.model.particles;
+        criterion.elastic_field = (0..p.len()).map(|i| [p.x[i] - p.x_ref[i], p.y[i] - p.y_ref[i]]).collect();
     }
     diverged
 }
@@ -358,6 +400,8 @@ pub fn relax_geostatic(solver: &mut Solver, analysis: &Analysis, max_steps: u64)
     let mut criterion = Criterion {
         kind: FactorKind::Gravity,
         elastic: None,
+        elastic_field: Vec::new(),
+        judge_mechanism: false,
         threshold: f64::INFINITY,
         creep: f64::INFINITY,
         window: None,
@@ -401,6 +445,8 @@ pub fn search_observed(
     let mut criterion = Criterion {
         kind,
         elastic: None,
+        elastic_field: Vec::new(),
+        judge_mechanism: analysis.mechanism == Mechanism::Judged,
         threshold: analysis.collapse_displacement * height,
         creep: analysis.creep_displacement * height,
         window: analysis.creep_window,

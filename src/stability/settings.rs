@@ -37,6 +37,12 @@ pub struct Analysis {
     /// time shrinks with the spacing (README "Known gaps").
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub creep_window: Option<f64>,
+    /// The mechanism measure (the inelastic displacement that 1% of the body's mass
+    /// exceeds, `failure::mass_quantile`): `reported` in the history only (the default),
+    /// or `judged`, when a level also fails as it passes `collapse_displacement`·H, so
+    /// that a mechanism the crest does not show fails the level too.
+    #[serde(default, skip_serializing_if = "Mechanism::is_reported")]
+    pub mechanism: Mechanism,
     /// How a level starts: `scaled` (the last stable state with displacement and
     /// stress scaled by F_new/F_old, in equilibrium under the new gravity) or
     /// `previous` (the last stable state as it is, a sudden load step).
@@ -74,6 +80,21 @@ pub enum LevelStart {
     #[default]
     Scaled,
     Previous,
+}
+
+/// See [`Analysis::mechanism`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mechanism {
+    #[default]
+    Reported,
+    Judged,
+}
+
+impl Mechanism {
+    fn is_reported(&self) -> bool {
+        *self == Mechanism::Reported
+    }
 }
 
 /// See [`Analysis::elastic_levels`].

@@ -472,3 +472,31 @@ fn creep_window_is_simulated_time_not_steps() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("analysis.creep_window") && err.contains("out of range"), "{err}");
 }
+
+/// The mechanism measure (`analysis.mechanism`, the inelastic displacement that 1% of
+/// the body's mass exceeds) finds a collapse that the monitor does not show. With the
+/// first monitor at the back of the coarse vertical cut's base, far from its wedge, the
+/// monitor alone never sees the cut fail (stable through F = 3, though the cut's SF is
+/// 2.22 with the crest monitor); judged, the mechanism brackets the SF within 3% of the
+/// crest's (2.1875 against 2.21875 on 2026-12-25).
+#[test]
+fn the_mechanism_fails_a_level_that_the_monitor_does_not_see() {
+    let far = "monitors=[{name: back, at: [19.5, 0.5]}]";
+    let blind = run_study(CUT, &[COARSE, far, "analysis.max_factor=3.0", "run.max_steps=4000"]);
+    let blind = blind.stability.expect("a stability analysis");
+    assert_eq!(blind.sf, Some(3.0), "{:?}", blind.levels);
+    let crest = coarse_cut().stability.as_ref().unwrap().sf.unwrap();
+    let judged = run_study(CUT, &[COARSE, far, "analysis.mechanism=judged"]);
+    let s = judged.stability.as_ref().expect("a stability analysis");
+    let sf = s.sf.expect("an SF");
+    assert!((sf / crest - 1.0).abs() < 0.03, "SF {sf} with the mechanism judged, {crest} by the crest");
+    // The failed levels failed by the mechanism, the stable ones stayed below it.
+    let threshold = 0.02 * 10.0;
+    for l in &s.levels {
+        if l.stable {
+            assert!(l.mechanism_inelastic < threshold, "{l:?}");
+        } else {
+            assert!(l.mechanism_inelastic > threshold && l.crest_inelastic < threshold, "{l:?}");
+        }
+    }
+}
