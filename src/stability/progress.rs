@@ -16,6 +16,9 @@ pub struct Balance {
     pub motion: f64,
     /// The fastest particle of the body (debris left out): position (m) and speed (m/s).
     pub fastest: ([f64; 2], f64),
+    /// The damping coefficient (1/s; adaptive: 2ω̂, which falls to its floor when a
+    /// mechanism without stiffness carries the level's displacement).
+    pub damping: f64,
 }
 
 impl Balance {
@@ -34,16 +37,22 @@ impl Balance {
         }
         let energy = solver.strain_energy();
         let motion = if energy > 0.0 { solver.body_kinetic_energy() / energy } else { 0.0 };
-        Balance { forces: solver.unbalanced_force_ratio() / tol, motion: motion / tol, fastest }
+        Balance {
+            forces: solver.unbalanced_force_ratio() / tol,
+            motion: motion / tol,
+            fastest,
+            damping: solver.damping_coefficient(),
+        }
     }
 
     fn describe(&self) -> String {
         let ([x, y], v) = self.fastest;
         let speed = if v >= 0.1 { format!("{v:.2} m/s") } else { format!("{:.2} cm/s", 100.0 * v) };
         format!(
-            "forces at {} and motion at {} the tolerance, fastest {speed} at ({x:.0}, {y:.0}) m",
+            "forces at {} and motion at {} the tolerance, fastest {speed} at ({x:.0}, {y:.0}) m, damping {:.3}/s",
             times(self.forces),
-            times(self.motion)
+            times(self.motion),
+            self.damping
         )
     }
 }
@@ -201,7 +210,7 @@ mod tests {
         let seen = Mutex::new(Vec::new());
         let watch = |p: &SearchProgress| seen.lock().unwrap().push(*p);
         let t = Tracker::observed(&watch, None);
-        let moving = Balance { forces: 23.4, motion: 0.412, fastest: ([165.2, 204.7], 0.0123) };
+        let moving = Balance { forces: 23.4, motion: 0.412, fastest: ([165.2, 204.7], 0.0123), damping: 0.00979 };
         t.report(1.0, (500, 500), (0.0, 0.0, 0.0), true, None);
         t.next_level();
         t.judged(1.0, true);
@@ -217,7 +226,7 @@ mod tests {
         assert_eq!(
             seen[1].describe(),
             "level 2, F = 1.500: 300 steps, crest at 2.5% and mechanism at 12% of collapse (forces at 23× and motion at 0.41× \
-             the tolerance, fastest 1.23 cm/s at (165, 205) m); SF ≥ 1"
+             the tolerance, fastest 1.23 cm/s at (165, 205) m, damping 0.010/s); SF ≥ 1"
         );
         assert_eq!(
             seen[2].describe(),
