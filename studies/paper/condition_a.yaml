@@ -79,6 +79,11 @@ analysis:
   # by soil slopes) costs a failing level sqrt(10) times the steps (README "Cost of a
   # safety factor").
   collapse_displacement: 0.002
+  # Judged on the mechanism too (the inelastic displacement that 1% of the body's mass
+  # exceeds), not the crest alone: at the paper's spacing (1.07 m) the level F = 3.0 fails
+  # by a slab of the face below the crest while the crest moves 5 cm. At 6 m all 40 runs
+  # give the same SF as by the crest alone (README "The paper's resolution").
+  mechanism: judged
 numerics:
   artificial_stress: 0.0
   damping: adaptive
