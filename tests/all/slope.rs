@@ -28,6 +28,20 @@ fn coarse_cut() -> &'static RunResult {
     CUT_RUN.get_or_init(|| run_study(CUT, &[COARSE]))
 }
 
+/// `iksph run` of the vertical cut with `key=value` is refused (exit 2) naming the key.
+fn assert_out_of_range(key: &str, value: &str) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_iksph"))
+        .args(["run", CUT, "--quiet", "--out"])
+        .arg(std::env::temp_dir().join(format!("iksph-refused-{key}-{}", std::process::id())))
+        .args(["--set", &format!("{key}={value}")])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains(key) && err.contains("out of range"), "{err}");
+}
+
 fn levels(r: &RunResult) -> &[Level] {
     &r.stability.as_ref().expect("a stability analysis").levels
 }
@@ -334,16 +348,7 @@ fn geostatic_tolerance_applies_to_the_geostatic_step_only() {
     assert!(level_split > level, "levels at 1e-5 ran {level_split} steps against {level} at 1e-4");
     assert!(geo_tight > geo, "the geostatic step at 1e-5 ran {geo_tight} steps against {geo} at 1e-4");
 
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_iksph"))
-        .args(["run", CUT, "--quiet", "--out"])
-        .arg(std::env::temp_dir().join(format!("iksph-geostatic-tol-{}", std::process::id())))
-        .args(["--set", "analysis.geostatic_tolerance=0"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("analysis.geostatic_tolerance") && err.contains("out of range"), "{err}");
+    assert_out_of_range("analysis.geostatic_tolerance", "0");
 }
 
 /// `analysis.geostatic_damping` damps the elastic geostatic step, and only it: kinetic
@@ -461,16 +466,7 @@ fn creep_window_is_simulated_time_not_steps() {
     let ratio = fine.steps as f64 / coarse.steps as f64;
     assert!((1.7..2.3).contains(&ratio), "{} steps at 0.5 m against {} at 1 m", fine.steps, coarse.steps);
 
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_iksph"))
-        .args(["run", CUT, "--quiet", "--out"])
-        .arg(std::env::temp_dir().join(format!("iksph-creep-window-{}", std::process::id())))
-        .args(["--set", "analysis.creep_window=0"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("analysis.creep_window") && err.contains("out of range"), "{err}");
+    assert_out_of_range("analysis.creep_window", "0");
 }
 
 /// The mechanism measure (`analysis.mechanism`, the inelastic displacement that 1% of
