@@ -220,6 +220,7 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
     let mechanism = |s: &Solver| (c.mechanism(s) - mechanism_jump).max(0.0);
     let mut crest_inelastic: f64 = 0.0;
     let mut mechanism_inelastic: f64 = 0.0;
+    let last_judged = std::cell::Cell::new(0.0);
     let mut trace = Vec::new();
     let mut runaway = false;
     // A judged level with a creep window ends when that much simulated time has passed,
@@ -239,15 +240,17 @@ fn level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker) -> (Level, Ver
             let (d, m) = (delta(s), mechanism(s));
             crest_inelastic = crest_inelastic.max(d);
             mechanism_inelastic = mechanism_inelastic.max(m);
-            trace.push(if c.judge_mechanism { d.max(m) } else { d });
+            let level_delta = if c.judge_mechanism { d.max(m) } else { d };
+            trace.push(level_delta);
+            last_judged.set(level_delta);
             t.report(f, (s.step - step0, s.step), (d, m, c.threshold), false, Some(Balance::of(s)));
         },
         // Past the collapse threshold the verdict is in: stop rather than follow the
         // collapse (which only costs time, and can collapse the time step as the debris
         // piles up).
+        // Asked right after `on_output`, on the same state: its δ is read, not measured again.
         |s| {
-            let d = delta(s);
-            runaway = (if c.judge_mechanism { d.max(mechanism(s)) } else { d }) > c.threshold;
+            runaway = last_judged.get() > c.threshold;
             windowed = window.is_some_and(|w| s.time - t0 >= w);
             !runaway && !windowed
         },
