@@ -39,11 +39,19 @@ pub struct BenchArgs {
     /// everyone).
     #[arg(long, requires = "slope")]
     pub relaxed: bool,
+    /// With `--relaxed`: time the steps from the relaxed state scaled to this gravity
+    /// factor (as a level's scaled start does, `stability::start`); repeat it for
+    /// several, each from the same relaxed state. Near the SF (condition A fails near 3)
+    /// the stresses are highest and the failure bound lets the most averages through:
+    /// where a search spends its steps. Default: 1.
+    #[arg(long = "factor", requires = "relaxed", value_name = "F")]
+    pub factors: Vec<f64>,
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     if let Some(spacing) = args.slope {
-        return bench_slope(spacing, args.steps, args.threads, args.relaxed);
+        let factors = if args.factors.is_empty() { vec![1.0] } else { args.factors };
+        return bench_slope(spacing, args.steps, args.threads, args.relaxed, &factors);
     }
     let pool = super::thread_pool(args.threads)?;
     let ours = pool.install(|| crate::run::bench::plate(args.particles, args.steps))?;
@@ -69,14 +77,20 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// The slope on one thread and on `threads`, in one run, with the speed-up.
-fn bench_slope(spacing: f64, steps: u64, threads: usize, relaxed: bool) -> anyhow::Result<ExitCode> {
+fn bench_slope(spacing: f64, steps: u64, threads: usize, relaxed: bool, factors: &[f64]) -> anyhow::Result<ExitCode> {
     anyhow::ensure!(
         spacing.is_finite() && (0.5..=50.0).contains(&spacing),
         "--slope: the spacing must be between 0.5 and 50 m (got {spacing})"
     );
+    for &factor in factors {
+        anyhow::ensure!(
+            factor.is_finite() && (0.1..=10.0).contains(&factor),
+            "--factor: the gravity factor must be between 0.1 and 10 (got {factor})"
+        );
+    }
     if relaxed {
         let (one, many) = (super::thread_pool(1)?, super::thread_pool(threads)?);
-        let report = crate::run::bench::slope_relaxed(spacing, steps, &one, &many)?;
+        let report = crate::run::bench::slope_relaxed(spacing, steps, factors, &one, &many)?;
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(ExitCode::SUCCESS);
     }

@@ -72,15 +72,38 @@ pub enum Failure {
 /// Eq. 8, then Eq. 9.
 #[inline]
 pub fn criterion(stress: [f64; 4], s: &Strength) -> Option<Failure> {
-    let (s1, s3) = principal_extremes(stress);
-    if s1 >= s.tensile {
-        return Some(Failure::Tensile);
+    PreparedStrength::new(*s).criterion(stress)
+}
+
+/// A strength with its friction angle's sine and cosine worked out once, for a
+/// criterion asked many times of one particle (`solver::reach` bisects along a ray,
+/// ~40 questions a particle): the same verdicts as [`criterion`], bit for bit.
+#[derive(Debug, Clone, Copy)]
+pub struct PreparedStrength {
+    strength: Strength,
+    sin: f64,
+    cos: f64,
+}
+
+impl PreparedStrength {
+    pub fn new(strength: Strength) -> PreparedStrength {
+        let (sin, cos) = strength.friction.sin_cos();
+        PreparedStrength { strength, sin, cos }
     }
-    let (sin, cos) = s.friction.sin_cos();
-    if s3 < 0.0 && 0.5 * (s1 - s3) >= s.cohesion * cos - 0.5 * (s1 + s3) * sin {
-        return Some(Failure::Shear);
+
+    /// Eq. 8, then Eq. 9.
+    #[inline]
+    pub fn criterion(&self, stress: [f64; 4]) -> Option<Failure> {
+        let s = &self.strength;
+        let (s1, s3) = principal_extremes(stress);
+        if s1 >= s.tensile {
+            return Some(Failure::Tensile);
+        }
+        if s3 < 0.0 && 0.5 * (s1 - s3) >= s.cohesion * self.cos - 0.5 * (s1 + s3) * self.sin {
+            return Some(Failure::Shear);
+        }
+        None
     }
-    None
 }
 
 /// The ξ coupling as the solver applies it.

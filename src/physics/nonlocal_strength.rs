@@ -106,13 +106,13 @@ pub fn block_average(x: f64, y: f64, seen: &[u32], samples: &[Sample], radius: f
     for &b in seen {
         let block = &samples[b as usize];
         let (dx, dy) = (x - block.x, y - block.y);
+        // Out of reach or of volume 0, w = 0 adds exactly nothing: summed without a
+        // branch (a quarter of the blocks within the list's reach lie beyond R).
         let w = weight(dx * dx + dy * dy, r2max) * block.volume;
-        if w > 0.0 {
-            for (s, v) in sum.iter_mut().zip(block.stress) {
-                *s += w * v;
-            }
-            total += w;
+        for (s, v) in sum.iter_mut().zip(block.stress) {
+            *s += w * v;
         }
+        total += w;
     }
     (total > 0.0).then(|| sum.map(|s| s / total))
 }

@@ -227,12 +227,14 @@ pub fn slope(spacing: f64, steps: u64) -> anyhow::Result<Value> {
 /// Case A2 at `spacing` (as [`slope`], blocks form) relaxed first to its elastic
 /// geostatic state, as a search's level 0 (on `many` threads; its steps and time
 /// reported), then `steps` steps of the first judged level timed from copies of that
-/// state on `one` thread and on `many`: the block average with the failure bound
-/// (`physics::failure_bound`, as runs use it) and without, in the same run. From rest
-/// (as [`slope`] starts) nothing is stressed, so the bound would skip everyone.
+/// state (scaled to each gravity factor of `factors` first) on `one` thread and on `many`: the
+/// nonlocal average with the failure bound (`physics::failure_bound`, as runs use it)
+/// and without, in the same run. From rest (as [`slope`] starts) nothing is stressed,
+/// so the bound would skip everyone.
 pub fn slope_relaxed(
     spacing: f64,
     steps: u64,
+    factors: &[f64],
     one: &rayon::ThreadPool,
     many: &rayon::ThreadPool,
 ) -> anyhow::Result<Value> {
@@ -255,8 +257,6 @@ pub fn slope_relaxed(
         "seconds": relaxing.elapsed().as_secs_f64(),
         "threads": many.current_num_threads(),
     });
-    relaxed.state_changed();
-    relaxed.begin_relaxation();
     let n = relaxed.model.particles.len();
     let solid = relaxed.model.particles.count(crate::sph::Kind::Solid);
     let mut out = serde_json::Map::new();
@@ -266,32 +266,48 @@ pub fn slope_relaxed(
     out.insert("setup_seconds".into(), json!(setup));
     out.insert("geostatic".into(), geostatic);
     out.insert("active_effects".into(), json!(relaxed.effects.names(&relaxed.model)));
-    // One pool of one thread each way is timed once.
-    let pools = if many.current_num_threads() == 1 { vec![one] } else { vec![one, many] };
-    for pool in pools {
-        let threads = pool.current_num_threads();
-        for bounded in [true, false] {
-            let mut solver = relaxed.clone();
-            if !bounded {
-                solver.average_without_bound();
-            }
-            let formed = solver.averages_formed;
-            let Timing { secs, cpu, .. } = pool.install(|| timed(&mut solver, steps))?;
-            let name = format!(
-                "{}_{threads}_thread{}",
-                if bounded { "bounded" } else { "unbounded" },
-                if threads == 1 { "" } else { "s" }
-            );
-            out.insert(
-                name,
-                json!({
-                    "seconds_per_step": secs / steps as f64,
-                    "cpu_seconds_per_step": cpu.map(|c| c / steps as f64),
-                    "averages_per_step": (solver.averages_formed - formed) as f64 / steps as f64,
-                }),
-            );
+    let start_factor = relaxed.model.gravity_factor;
+    let mut at = Vec::new();
+    for &factor in factors {
+        // Scaled to `factor` as a level's scaled start would (exact for the elastic state).
+        let mut scaled = relaxed.clone();
+        if factor != start_factor {
+            crate::stability::start::scale_state(&mut scaled, factor / start_factor);
+            scaled.model.gravity_factor = factor;
         }
+        scaled.state_changed();
+        scaled.begin_relaxation();
+        let mut timings = serde_json::Map::new();
+        timings.insert("gravity_factor".into(), json!(factor));
+        // One pool of one thread each way is timed once.
+        let pools = if many.current_num_threads() == 1 { vec![one] } else { vec![one, many] };
+        for pool in pools {
+            let threads = pool.current_num_threads();
+            for bounded in [true, false] {
+                let mut solver = scaled.clone();
+                if !bounded {
+                    solver.average_without_bound();
+                }
+                let formed = solver.averages_formed;
+                let Timing { secs, cpu, .. } = pool.install(|| timed(&mut solver, steps))?;
+                let name = format!(
+                    "{}_{threads}_thread{}",
+                    if bounded { "bounded" } else { "unbounded" },
+                    if threads == 1 { "" } else { "s" }
+                );
+                timings.insert(
+                    name,
+                    json!({
+                        "seconds_per_step": secs / steps as f64,
+                        "cpu_seconds_per_step": cpu.map(|c| c / steps as f64),
+                        "averages_per_step": (solver.averages_formed - formed) as f64 / steps as f64,
+                    }),
+                );
+            }
+        }
+        at.push(Value::Object(timings));
     }
+    out.insert("levels".into(), json!(at));
     Ok(Value::Object(out))
 }
 
@@ -345,12 +361,15 @@ mod tests {
     #[test]
     fn the_relaxed_slope_bench_times_the_bound_against_none() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-        let r = slope_relaxed(8.0, 20, &pool, &pool).expect("bench");
+        let r = slope_relaxed(8.0, 20, &[1.0, 2.5], &pool, &pool).expect("bench");
         assert!(r["geostatic"]["steps"].as_u64().unwrap() > 100, "{}", r["geostatic"]);
         let solid = r["solid_particles"].as_f64().unwrap();
-        let per_step = |k: &str| r[k]["averages_per_step"].as_f64().unwrap();
-        assert_eq!(per_step("unbounded_1_thread"), solid);
-        assert!(per_step("bounded_1_thread") < 0.5 * solid, "{}", r["bounded_1_thread"]);
-        assert!(r.get("bounded_2_threads").is_none());
+        let per_step = |level: usize, k: &str| r["levels"][level][k]["averages_per_step"].as_f64().unwrap();
+        assert_eq!(per_step(0, "unbounded_1_thread"), solid);
+        assert!(per_step(0, "bounded_1_thread") < 0.5 * solid, "{}", r["levels"][0]);
+        assert!(r["levels"][0].get("bounded_2_threads").is_none());
+        // Scaled to 2.5 g the stresses are 2.5 times larger: more averages to form.
+        assert_eq!(r["levels"][1]["gravity_factor"], 2.5);
+        assert!(per_step(1, "bounded_1_thread") > per_step(0, "bounded_1_thread"), "{}", r["levels"][1]);
     }
 }

@@ -86,6 +86,9 @@ impl RunResult {
             "wall_seconds": self.wall_seconds,
             "pair_visits": s.pair_visits,
             "neighbour_builds": s.nl.builds,
+            // Nonlocal averages formed (`fracture.nonlocal_length`): the failure bound's
+            // work, counted over every step run.
+            "averages_formed": s.averages_formed,
             "active_effects": s.effects.names(&s.model),
             "figures": self.figures,
             "sf": self.stability.as_ref().and_then(|s| s.sf),

@@ -136,8 +136,8 @@ impl Solver {
                     // The stress Eq. 8–9 judge: averaged under a nonlocal strength (None
                     // when the particle takes no part in the averages).
                     let Some(stress) = averaged.as_ref().map_or(Some(p.stress(i)), |a| a[i]) else { return reach };
-                    let strength = constitutive::brittle_strength(m, i);
-                    reach.min(ray(|r| fracture::criterion(scaled(stress, r), &strength).is_none()))
+                    let strength = fracture::PreparedStrength::new(constitutive::brittle_strength(m, i));
+                    reach.min(ray(|r| strength.criterion(scaled(stress, r)).is_none()))
                 }
             }
         });

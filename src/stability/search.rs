@@ -607,12 +607,13 @@ pub fn search_observed(
 }
 
 /// Goes back to an earlier `state` (a stable one, or the failed level kept for the
-/// pictures) but keeps the cost counters running: the pair visits and neighbour builds
-/// count what the run computed, failed levels included (like `RunResult::steps_run`;
-/// the step counter itself goes back with the state).
+/// pictures) but keeps the cost counters running: the pair visits, neighbour builds and
+/// nonlocal averages count what the run computed, failed levels included (like
+/// `RunResult::steps_run`; the step counter itself goes back with the state).
 fn go_back(solver: &mut Solver, state: Solver) {
-    let (visits, builds) = (solver.pair_visits, solver.nl.builds);
+    let (visits, builds, averages) = (solver.pair_visits, solver.nl.builds, solver.averages_formed);
     *solver = state;
     solver.pair_visits = visits;
     solver.nl.builds = builds;
+    solver.averages_formed = averages;
 }
