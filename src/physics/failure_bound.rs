@@ -84,67 +84,6 @@ impl StressPeaks {
     }
 }
 
-/// Bounds on the weighted means Σ w_k f_k / Σ w_k of the convex parts of Eq. 8–9 (σ1,
-/// (σ1 − σ3)/2, (σ1 + σ3)/2 of each sample k) when each weight is only known to lie in
-/// [lo_k, hi_k], 0 ≤ lo_k ≤ hi_k: the same for every particle of a group whose distances
-/// to the samples are known to within the group's extent.
-///
-/// By Jensen, as for [`StressPeaks`], f(σ̄) ≤ Σ w_k f(σ_k) / Σ w_k for each part, and the
-/// shear part's split is linear in them. Each numerator term w_k f_k is at most
-/// N_k = max(lo_k f_k, hi_k f_k), and the denominator lies in [Σ lo, Σ hi]; so the mean is
-/// at most N/Σlo when N = Σ N_k ≥ 0 (and Σ lo > 0), and at most N/Σhi when N < 0. Where a
-/// bell weight falls off across the group, Σ lo is small and the peak (also a bound) is
-/// the tighter one: the smaller of the two is kept. A stress peak near a fissure tip
-/// enters with its weight, not as the bound of every particle within reach.
-#[derive(Debug, Clone, Copy)]
-pub struct WeightedPeaks {
-    numerator: [f64; 3],
-    lo: f64,
-    hi: f64,
-    peaks: StressPeaks,
-}
-
-impl WeightedPeaks {
-    pub const NONE: WeightedPeaks = WeightedPeaks { numerator: [0.0; 3], lo: 0.0, hi: 0.0, peaks: StressPeaks::NONE };
-
-    /// Adds a sample with peaks `f` whose weight lies in [lo, hi].
-    #[inline]
-    pub fn add(&mut self, f: StressPeaks, lo: f64, hi: f64) {
-        if hi <= 0.0 {
-            return;
-        }
-        for (n, v) in self.numerator.iter_mut().zip([f.sigma1, f.shear, f.centre]) {
-            *n += if v >= 0.0 { hi * v } else { lo * v };
-        }
-        self.lo += lo;
-        self.hi += hi;
-        self.peaks = self.peaks.max(f);
-    }
-
-    /// The bound on each part's weighted mean, as peaks ([`StressPeaks::admits_failure`]).
-    pub fn bound(&self) -> StressPeaks {
-        if self.hi <= 0.0 {
-            return StressPeaks::NONE;
-        }
-        let mean = |n: f64, peak: f64| {
-            let ratio = if n < 0.0 {
-                n / self.hi
-            } else if self.lo > 0.0 {
-                n / self.lo
-            } else {
-                f64::INFINITY
-            };
-            ratio.min(peak)
-        };
-        let [a, b, c] = self.numerator;
-        StressPeaks {
-            sigma1: mean(a, self.peaks.sigma1),
-            shear: mean(b, self.peaks.shear),
-            centre: mean(c, self.peaks.centre),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,46 +144,5 @@ mod tests {
         // Deep, confined rock is far from both.
         assert!(!StressPeaks::of([-20.0e6, -30.0e6, 1.0e6, -15.0e6]).admits_failure(&s));
         assert!(!StressPeaks::NONE.admits_failure(&s));
-    }
-    /// Random samples with random weight intervals and weights drawn inside them: the
-    /// bound on every part is at least its true weighted mean, and it is often well
-    /// below the peak (a bound that only returned the peaks would fail the count).
-    #[test]
-    fn the_weighted_bound_holds_for_any_weights_in_their_intervals() {
-        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(11);
-        let mut tighter = 0;
-        for _ in 0..20_000 {
-            let n = rng.random_range(1..40);
-            let mut bound = WeightedPeaks::NONE;
-            let (mut sums, mut total) = ([0.0; 3], 0.0);
-            for _ in 0..n {
-                let stress: [f64; 4] = std::array::from_fn(|_| rng.random_range(-12.0e6..6.0e6));
-                let f = StressPeaks::of(stress);
-                let hi = if rng.random_range(0.0..1.0) < 0.1 { 0.0 } else { rng.random_range(0.0..2.0) };
-                let lo = if rng.random_range(0.0..1.0) < 0.2 { 0.0 } else { hi * rng.random_range(0.0..1.0) };
-                let w = lo + (hi - lo) * rng.random_range(0.0..=1.0);
-                bound.add(f, lo, hi);
-                for (s, v) in sums.iter_mut().zip([f.sigma1, f.shear, f.centre]) {
-                    *s += w * v;
-                }
-                total += w;
-            }
-            let b = bound.bound();
-            if total <= 0.0 {
-                continue;
-            }
-            let means = sums.map(|s| s / total);
-            for (m, (bq, peak)) in means.iter().zip([
-                (b.sigma1, bound.peaks.sigma1),
-                (b.shear, bound.peaks.shear),
-                (b.centre, bound.peaks.centre),
-            ]) {
-                assert!(*m <= bq + 1e-9 * (m.abs() + bq.abs()), "mean {m} above its bound {bq}");
-                if bq < peak - 1.0e5 {
-                    tighter += 1;
-                }
-            }
-        }
-        assert!(tighter > 10_000, "the bound was below the peak only {tighter} times");
     }
 }

@@ -1,7 +1,6 @@
 //! Time integration of a `Model`: the per-step pipeline, the time step, divergence
 //! checks, and relaxation to equilibrium.
 
-pub mod block_screen;
 pub mod checks;
 pub mod compiled;
 pub mod constitutive;

@@ -7,11 +7,10 @@
 //! spacings where the exact one visits π(R/dx)² neighbours per particle (about 1,500 at
 //! the paper's resolution, most of a step: `iksph bench --slope`). Either exists only
 //! when `fracture.nonlocal_length` is given and is rebuilt whenever the kernel's list is
-//! (same skin, so it stays complete between rebuilds). In either form a particle that a
-//! bound shows cannot fail is not averaged at all (`physics::failure_bound`; the same
-//! verdicts, bit for bit): the exact form bounds by the stress peaks within reach
-//! (`solver::failure_screen`), the blocks by their weighted mean
-//! (`solver::block_screen`), which a fissure tip's peak does not dominate.
+//! (same skin, so it stays complete between rebuilds). In either form a particle whose
+//! neighbourhood's stress peaks are below its strength is not averaged at all: it cannot
+//! fail (`physics::failure_bound`, `solver::failure_screen`; the same verdicts, bit for
+//! bit).
 
 use super::failure_screen::{FailureScreen, grid_groups};
 use super::nonlocal_blocks::Blocks;
@@ -177,13 +176,7 @@ impl NonlocalNeighbours {
             }
             Averaging::Blocks(blocks) => {
                 let samples = blocks.samples(p, |i| takes_part(p, i));
-                let bounds = self.bounded.then(|| blocks.screen.bounds(blocks.members(), p, &samples, self.radius));
-                let needs_average = |i: usize| {
-                    takes_part(p, i)
-                        && bounds
-                            .as_ref()
-                            .is_none_or(|b| blocks.screen.may_fail(b, i, &constitutive::brittle_strength(model, i)))
-                };
+                let needs_average = self.needs_average(model, &blocks.screen);
                 (0..n)
                     .into_par_iter()
                     .map(|i| {

@@ -22,7 +22,7 @@
 //! used instead; s is `fracture.nonlocal_block`, by default ⌊R/(6 dx)⌋, so that
 //! every disc holds at least ~100 samples.
 
-use super::block_screen::BlockScreen;
+use super::failure_screen::FailureScreen;
 use crate::physics::nonlocal_strength::{self, Sample};
 use crate::random::fissures::{Fissure, segment_crosses};
 use crate::sph::{Kind, NeighbourList, Particles};
@@ -39,8 +39,8 @@ pub struct Blocks {
     /// Per particle, the blocks it averages over (within reach, visible), increasing.
     pub seen: NeighbourList,
     /// The blocks as groups of the failure bound, each gathering the blocks its
-    /// members see (`solver::block_screen`).
-    pub screen: BlockScreen,
+    /// members see (`solver::failure_screen`).
+    pub screen: FailureScreen,
     /// How far a block's centroid may be and still count: R plus the distance a
     /// centroid can move between rebuilds (its members' movement and a shift within
     /// the block as members stop taking part).
@@ -87,7 +87,7 @@ impl Blocks {
             ref_x: Vec::new(),
             ref_y: Vec::new(),
             seen: NeighbourList::from_rows(Vec::new()),
-            screen: BlockScreen::new(&NeighbourList::from_rows(Vec::new()), &NeighbourList::from_rows(Vec::new()), 0),
+            screen: FailureScreen::new(NeighbourList::from_rows(Vec::new()), 0, |_, _| Vec::new()),
             reach,
         };
         (blocks.ref_x, blocks.ref_y) = blocks.centroids(&p.x_ref, &p.y_ref);
@@ -119,7 +119,7 @@ impl Blocks {
             })
             .collect();
         self.seen = NeighbourList::from_rows(rows);
-        self.screen = BlockScreen::new(&self.members, &self.seen, p.len());
+        self.screen = FailureScreen::new(self.members.clone(), p.len(), |i, _| self.seen.of(i).to_vec());
     }
 
     /// Each block's sample from the particles that take part (a block with none has
@@ -158,11 +158,6 @@ impl Blocks {
             m.iter().map(|&i| v[i as usize]).sum::<f64>() / m.len() as f64
         };
         (0..self.count()).map(|b| (mean(x, b), mean(y, b))).unzip()
-    }
-
-    /// Block b's members: `members().of(b)`.
-    pub fn members(&self) -> &NeighbourList {
-        &self.members
     }
 
     pub fn count(&self) -> usize {
@@ -247,30 +242,17 @@ mod tests {
     }
 
     /// The blocks' bound stops the particles far from the crack tip and lets through
-    /// every particle whose average fails: the same verdicts as averaging everyone. The
-    /// members are moved off the lattice (within the lists' skin) so that the weights'
-    /// intervals come from the bounding boxes, not from the reference positions. Against
-    /// the peaks over everything within reach (the exact average's screen) it stops
-    /// clearly more: by the tip, a peak's weight is small.
+    /// every particle whose average fails: the same verdicts as averaging everyone.
     #[test]
     fn the_bound_skips_only_particles_that_cannot_fail() {
         use crate::physics::fracture::{Strength, criterion};
-        use crate::solver::failure_screen::FailureScreen;
-        use rand::{RngExt, SeedableRng};
-        let (mut p, fissures) = cracked_lattice();
+        let (p, fissures) = cracked_lattice();
         let radius = 10.0;
         let blocks = Blocks::of(&p, &fissures, 1.0, 3, radius, 0.25);
-        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(3);
-        for i in 0..p.len() {
-            p.x[i] += rng.random_range(-0.1..0.1);
-            p.y[i] += rng.random_range(-0.1..0.1);
-        }
         let samples = blocks.samples(&p, |_| true);
-        let bounds = blocks.screen.bounds(blocks.members(), &p, &samples, radius);
-        let peaks = FailureScreen::new(blocks.members.clone(), p.len(), |i, _| blocks.seen.of(i).to_vec());
-        let peak_bounds = peaks.bounds(&p, |_| true);
+        let bounds = blocks.screen.bounds(&p, |_| true);
         let strength = Strength { tensile: 0.12, cohesion: 0.15, friction: 30f64.to_radians() };
-        let (mut failing, mut skipped, mut skipped_by_peaks) = (0, 0, 0);
+        let (mut failing, mut skipped) = (0, 0);
         for i in 0..p.len() {
             let s = nonlocal_strength::block_average(p.x[i], p.y[i], blocks.seen.of(i), &samples, radius).unwrap();
             let admitted = blocks.screen.may_fail(&bounds, i, &strength);
@@ -280,13 +262,9 @@ mod tests {
             } else if !admitted {
                 skipped += 1;
             }
-            if !peaks.may_fail(&peak_bounds, i, &strength) {
-                skipped_by_peaks += 1;
-            }
         }
         assert!(failing > 20, "{failing} failing");
         assert!(skipped > p.len() / 2, "only {skipped} of {} skipped", p.len());
-        assert!(skipped > skipped_by_peaks + p.len() / 20, "{skipped} skipped against {skipped_by_peaks} by the peaks");
     }
 
     /// A particle that stops taking part leaves its block's sums, not the others'.
