@@ -84,6 +84,16 @@ analysis:
   # by a slab of the face below the crest while the crest moves 5 cm. At 6 m all 40 runs
   # give the same SF as by the crest alone (README "The paper's resolution").
   mechanism: judged
+  # A level that has neither converged nor collapsed after 1 s of simulated time stops and
+  # is judged by its last quarter second: failed if the judged displacement grew more than
+  # 0.0001 H (4.5 cm) in it without slowing down, else stable. Simulated time, so the same
+  # at every spacing (run.max_steps alone is 24 s at 6 m but 4.2 s at 1.07 m). At 1.07 m
+  # the stable level F = 2.9375 creeps in place (its mechanism flat, the forces just above
+  # the tolerance for thousands of steps) and the failing F = 3.0 grows 12 cm in its fourth
+  # quarter second: both are told apart at 1 s, the SF in half the time (README "The
+  # paper's resolution").
+  creep_window: 1.0
+  creep_displacement: 0.0001
 numerics:
   artificial_stress: 0.0
   damping: adaptive

@@ -68,14 +68,14 @@ pub fn sweep(study: &str, dir: &Path, overrides: &[&str]) -> (Table, Table) {
     (runs, levels)
 }
 
-/// Every level converged, ran away or needed no relaxation (`elastic`): no verdict from a
-/// relaxation that ran out of steps.
+/// Every level converged, ran away, needed no relaxation (`elastic`) or, in a study that
+/// sets `analysis.creep_window`, was judged at the end of that window of simulated time:
+/// no verdict from a relaxation that ran out of steps (`max_steps`, which would make the
+/// verdict depend on the spacing).
 pub fn assert_levels_converge_or_run_away(levels: &Table) {
     let Some(ColumnData::Str(reasons)) = levels.column("stop_reason") else { panic!("stop_reason column") };
-    assert!(
-        reasons.iter().all(|r| r == "converged" || r == "runaway" || r == "elastic"),
-        "every level converges or runs away: {reasons:?}"
-    );
+    let judged = ["converged", "runaway", "elastic", "creep_window"];
+    assert!(reasons.iter().all(|r| judged.contains(&r.as_str())), "no level runs out of steps: {reasons:?}");
 }
 
 pub fn iksph(args: &[&str]) -> Output {

@@ -10,7 +10,8 @@ use iksph::output::table::ColumnData;
 /// Condition A's smoke variant (its header: spacing 10 m) on the long fissures alone
 /// (A4, fl = 40 m, replicate 0): `ok`, with an SF at or below the unfissured slope's
 /// (2.78 at this spacing, bracket 2.78–2.81) and above the first level (the slope stands
-/// under its own weight), and every level converges or runs away.
+/// under its own weight), and every level converges, runs away or is judged at the
+/// study's 1 s creep window (none runs out of steps).
 #[test]
 fn condition_a_long_fissures_end_ok_below_the_unfissured_slope() {
     let dir = tempfile::tempdir().unwrap();
