@@ -469,6 +469,33 @@ fn creep_window_is_simulated_time_not_steps() {
     assert_out_of_range("analysis.creep_window", "0");
 }
 
+/// The creep rule at the window tells a collapse from a settling level before either has
+/// ended (what condition A's 1 s window relies on at 1.07 m). The coarse cut at F = 3
+/// (N = 5.9, far above its 4.35) runs away after about 0.37 s; stopped at a window of
+/// 0.2 s it is still short of the collapse threshold (0.2 m) but accelerating, and is
+/// judged failed. At F = 2, below its SF, the same window finds it settling: stable. A
+/// window that let a collapse through as stable, or a rule that read the displacement
+/// and not its trend, would fail one of the two.
+#[test]
+fn the_creep_window_fails_a_collapse_it_cuts_off() {
+    let level = |f: &str, extra: &[&str]| {
+        let (start, max) = (format!("analysis.start={f}"), format!("analysis.max_factor={f}01"));
+        let sets: Vec<&str> = [COARSE, start.as_str(), max.as_str()].iter().chain(extra).copied().collect();
+        run_study(CUT, &sets).stability.expect("a stability analysis").levels[0].clone()
+    };
+    let free = level("3.0", &[]);
+    assert_eq!((free.stop_reason.name(), free.stable), ("runaway", false), "{free:?}");
+    let window = ["analysis.creep_window=0.2", "analysis.creep_displacement=0.0005"];
+    let (collapse, settling) = (level("3.0", &window), level("2.0", &window));
+    assert_eq!(collapse.stop_reason.name(), "creep_window", "{collapse:?}");
+    assert!(!collapse.stable, "{collapse:?}");
+    assert!(collapse.steps < free.steps, "window {} steps, runaway after {}", collapse.steps, free.steps);
+    let judged = collapse.crest_inelastic.max(collapse.mechanism_inelastic);
+    assert!(judged < 0.2, "failed by the trend, not by passing the threshold: {judged} m");
+    assert_eq!(settling.stop_reason.name(), "creep_window", "{settling:?}");
+    assert!(settling.stable, "{settling:?}");
+}
+
 /// The mechanism measure (`analysis.mechanism`, the inelastic displacement that 1% of
 /// the body's mass exceeds) finds a collapse that the monitor does not show. With the
 /// first monitor at the back of the coarse vertical cut's base, far from its wedge, the
