@@ -267,6 +267,8 @@ pub fn slope_relaxed(
     out.insert("geostatic".into(), geostatic);
     out.insert("active_effects".into(), json!(relaxed.effects.names(&relaxed.model)));
     let start_factor = relaxed.model.gravity_factor;
+    // One pool of one thread each way is timed once.
+    let pools = if many.current_num_threads() == 1 { vec![one] } else { vec![one, many] };
     let mut at = Vec::new();
     for &factor in factors {
         // Scaled to `factor` as a level's scaled start would (exact for the elastic state).
@@ -279,9 +281,7 @@ pub fn slope_relaxed(
         scaled.begin_relaxation();
         let mut timings = serde_json::Map::new();
         timings.insert("gravity_factor".into(), json!(factor));
-        // One pool of one thread each way is timed once.
-        let pools = if many.current_num_threads() == 1 { vec![one] } else { vec![one, many] };
-        for pool in pools {
+        for &pool in &pools {
             let threads = pool.current_num_threads();
             for bounded in [true, false] {
                 let mut solver = scaled.clone();

@@ -481,7 +481,7 @@ fn the_creep_window_fails_a_collapse_it_cuts_off() {
     let level = |f: &str, extra: &[&str]| {
         let (start, max) = (format!("analysis.start={f}"), format!("analysis.max_factor={f}01"));
         let sets: Vec<&str> = [COARSE, start.as_str(), max.as_str()].iter().chain(extra).copied().collect();
-        run_study(CUT, &sets).stability.expect("a stability analysis").levels[0].clone()
+        levels(&run_study(CUT, &sets))[0].clone()
     };
     let free = level("3.0", &[]);
     assert_eq!((free.stop_reason.name(), free.stable), ("runaway", false), "{free:?}");
