@@ -39,7 +39,9 @@
 //!   normal forces of the pairs crossing a plane sum to p·L exactly when the areas sum
 //!   to L (the kernel's normalisation), so Σ A_ij over a joint is its length and Σ F_max
 //!   = c L + N tan φ: the joint's Coulomb strength, whatever its angle to the lattice.
-//!   F_SR is the strength-reduction factor (c and tan φ are divided by it).
+//!   F_SR is the strength-reduction factor (c and tan φ are divided by it). While the
+//!   material limits are off (the elastic geostatic state) there is no cap: the joint
+//!   sticks as the rock around it does not yield (`StepInputs::strength_factor`).
 //!   The applied tangential force adds a critical shear dashpot of the pair,
 //!   2√(k_s m_ij)·(v_i − v_j)·t (m_ij the reduced mass), within the same cap (Cundall &
 //!   Strack's contact damping): without it the particles' vibration reverses the
@@ -305,7 +307,8 @@ impl JointContact {
     /// −pressure part); the shear spring its increment, then the Coulomb cap
     /// (c A + F_n tan φ)/F_SR with F_n the whole normal force (its viscous part
     /// included: left out, a sliding block felt 12% too little friction); the applied
-    /// force adds the shear dashpot within the same cap.
+    /// force adds the shear dashpot within the same cap. `strength_factor` `None`: the
+    /// joint sticks (no cap), as in the elastic geostatic state (`StepInputs::strength_factor`).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn updated_springs(
@@ -317,7 +320,7 @@ impl JointContact {
         terms: NormalTerms,
         h: f64,
         dt: f64,
-        strength_factor: f64,
+        strength_factor: Option<f64>,
     ) -> [f64; 3] {
         let law = self.law(p, k, i, j);
         let dv = [p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]];
@@ -337,7 +340,8 @@ impl JointContact {
         };
         let total = Self::normal_force(p, frame, (i, j), terms, normal);
         // An opening pair (no normal force) carries no shear.
-        let cap = ((law.cohesion * frame.area + total * law.tan_phi) / strength_factor).max(0.0);
+        let cap =
+            strength_factor.map_or(f64::INFINITY, |f| ((law.cohesion * frame.area + total * law.tan_phi) / f).max(0.0));
         let stiffness = shear_modulus / h * frame.area;
         let old = self.state.shear.get(k).copied().unwrap_or(0.0);
         let spring = (old - stiffness * vt * dt).clamp(-cap, cap);
@@ -363,7 +367,13 @@ pub struct StepInputs<'a> {
     pub viscosity: Option<&'a MonaghanViscosity>,
     pub sound_speed: &'a [f64],
     pub dt: f64,
-    pub strength_factor: f64,
+    /// The strength-reduction factor F_SR the Coulomb cap is divided by; `None` while the
+    /// material limits are off (the elastic geostatic state): the joint then sticks like
+    /// the rock around it, so that a block the joint cuts out is not already sliding in
+    /// the state every level is measured against, and sudden gravity's dynamic overshoot
+    /// slips no joint (a block on a cohesionless joint steeper than φ_j slid 2.6 m while
+    /// the geostatic state formed, and every level then took that slide for elastic).
+    pub strength_factor: Option<f64>,
 }
 
 /// New shear forces of every stored pair: `contact(k, i, j)` says whether the pair is a
@@ -503,19 +513,19 @@ mod tests {
         assert!((frame.n[0] + 1.0).abs() < 1e-12 && frame.n[1].abs() < 1e-12 && (frame.area - 4.0).abs() < 1e-12);
         let none = NormalTerms { pressure: 0.0, viscous: 0.0 };
         (p.vx[0], p.vx[1]) = (0.5, -0.5);
-        let [_, closed, _] = jc.updated_springs(&p, &frame, 0, (0, 1), none, 1.0, 0.01, 1.0);
+        let [_, closed, _] = jc.updated_springs(&p, &frame, 0, (0, 1), none, 1.0, 0.01, Some(1.0));
         assert!((closed - 0.28).abs() < 1e-12, "{closed}");
         jc.state.normal[0] = closed;
         (p.vx[0], p.vx[1]) = (-0.5, 0.5);
-        let [_, open, _] = jc.updated_springs(&p, &frame, 0, (0, 1), none, 1.0, 0.02, 1.0);
+        let [_, open, _] = jc.updated_springs(&p, &frame, 0, (0, 1), none, 1.0, 0.02, Some(1.0));
         assert!(open.abs() < 1e-12, "{open}");
         let pressed = NormalTerms { pressure: 0.1, viscous: 0.0 };
-        let [_, open, _] = jc.updated_springs(&p, &frame, 0, (0, 1), pressed, 1.0, 0.02, 1.0);
+        let [_, open, _] = jc.updated_springs(&p, &frame, 0, (0, 1), pressed, 1.0, 0.02, Some(1.0));
         assert!((open + 0.2).abs() < 1e-12, "{open}");
         jc.state.follow(&nl, &p, &[vec![], vec![]], &[]);
         let uncut = jc.frame(&[], &p, 0, 0, 1, [-1.0, 0.0, 1.0], -2.0);
         (p.vx[0], p.vx[1]) = (0.5, -0.5);
-        assert_eq!(jc.updated_springs(&p, &uncut, 0, (0, 1), none, 1.0, 0.01, 1.0)[1], 0.0);
+        assert_eq!(jc.updated_springs(&p, &uncut, 0, (0, 1), none, 1.0, 0.01, Some(1.0))[1], 0.0);
     }
 
     /// A pair cut by a fissure uses the fissure's normal, oriented from j to i, and its

@@ -486,7 +486,7 @@ impl Solver {
             viscosity: m.viscosity.as_ref(),
             sound_speed: &self.sound_speed,
             dt,
-            strength_factor: m.strength_factor,
+            strength_factor: m.material_limits.then_some(m.strength_factor),
         };
         joint_contact::update_shear(&mut jc, &m.particles, &self.nl, &inputs, contact);
         self.model.joints = Some(jc);

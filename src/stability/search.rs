@@ -376,8 +376,8 @@ fn elastic_level(solver: &mut Solver, f: f64, c: &Criterion, t: &Tracker, reach:
 fn geostatic(solver: &mut Solver, analysis: &Analysis, criterion: &mut Criterion, tracker: &Tracker) -> Option<String> {
     // Geostatic: the in-situ stress under the starting factor, elastically (so that the
     // sudden application of gravity, whose dynamic overshoot would double the stress,
-    // breaks nothing); then the material limits are switched on and the same factor is
-    // the first level judged.
+    // breaks nothing, and slips no joint: joints stick while the limits are off); then the
+    // material limits are switched on and the same factor is the first level judged.
     // Kinetic damping (`analysis.geostatic_damping`) relaxes an elastic body about five
     // times faster than the adaptive damping, which overdamps its slow modes.
     solver.model.material_limits = false;

@@ -169,14 +169,25 @@ fn check_analysis(c: &mut Checker, a: &Analysis, s: &Study) {
         AnalysisMethod::GravityIncrease if s.gravity <= 0.0 => {
             c.fail("analysis.method", "analysis.method gravity_increase needs gravity > 0".into())
         }
-        AnalysisMethod::StrengthReduction if s.material.model == MaterialModel::Elastic => c.fail(
-            "analysis.method",
-            "analysis.method strength_reduction needs a material with strength \
-             (material.model brittle or mohr_coulomb)"
-                .into(),
-        ),
+        // Elastic rock with joints: the joints alone carry the factor (their c_j and
+        // tan φ_j are divided by it).
+        AnalysisMethod::StrengthReduction
+            if s.material.model == MaterialModel::Elastic && !s.fissures.as_ref().is_some_and(has_fissures) =>
+        {
+            c.fail(
+                "analysis.method",
+                "analysis.method strength_reduction needs something with strength to reduce: \
+                 material.model brittle or mohr_coulomb, or fissures (joints) in elastic rock"
+                    .into(),
+            )
+        }
         _ => {}
     }
+}
+
+/// Whether a `fissures` block places any fissure (random or by hand).
+fn has_fissures(f: &crate::study::schema::Fissures) -> bool {
+    f.count.is_some_and(|n| n > 0) || f.density.is_some_and(|q| q > 0.0) || !f.traces.is_empty()
 }
 
 fn check_monitors(c: &mut Checker, monitors: &[Monitor], scene: &Scene) {

@@ -24,4 +24,5 @@ mod slope;
 mod slurm;
 mod studies;
 mod vtk;
+mod wedge;
 mod wing_cracks;
