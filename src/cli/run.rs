@@ -63,6 +63,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
             .chain(hourglass_notes(&specs))
             .chain(level_ground_notes(&specs))
             .chain(divergence_notes(&specs))
+            .chain(per_particle_notes(&specs))
         {
             eprintln!("{note}");
         }
@@ -240,6 +241,23 @@ pub fn divergence_notes(specs: &[RunSpec]) -> Vec<String> {
         ));
     }
     notes
+}
+
+/// One note when any run draws its heterogeneity per particle
+/// (`heterogeneity.correlation_length: 0`, the paper's model): such a field's
+/// correlation length is the spacing, so its effect on the result depends on it (README,
+/// "Heterogeneity with a correlation length").
+pub fn per_particle_notes(specs: &[RunSpec]) -> Vec<String> {
+    let per_particle = |s: &RunSpec| s.study.heterogeneity.as_ref().is_some_and(|h| h.correlation_length == Some(0.0));
+    if !specs.iter().any(per_particle) {
+        return Vec::new();
+    }
+    vec![
+        "note: heterogeneity.correlation_length = 0 draws the Weibull values once per particle (the paper's \
+         model): that field's correlation length is the spacing, so its effect depends on scene.spacing (finer, \
+         more and smaller weak spots); a length in metres gives the same rock mass at every spacing"
+            .into(),
+    ]
 }
 
 /// The shard from `--shard`, else from the SLURM array variables, else everything.

@@ -1,8 +1,9 @@
 //! Random fissure generating method, RFGM (Sec. 2.5, Eq. 10–12).
 //!
 //! Generation ([`generate`]): N = round(Q·S) fissures over the generation region S
-//! (default: the body's bounding box), or `count` fissures, then the `traces` placed
-//! by hand (not in the paper, which draws every fissure; its Fig. 14 shows two). For
+//! (default: the body's box as drawn, the same at every spacing), or `count` fissures,
+//! then the `traces` placed by hand (not in the paper, which draws every fissure; its
+//! Fig. 14 shows two). For
 //! each random fissure, in this fixed order: centre x, centre y (uniform over the
 //! region, one uniform each), length
 //! (its `Dist`, truncated to > 0 by rejection, see `dist.rs`), dip (its `Dist`, degrees
@@ -304,7 +305,8 @@ pub struct Fissures {
     /// at a chosen overlap). Without `count` or `density` these are all the fissures.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub traces: Vec<Trace>,
-    /// Generation region [[x0, y0], [x1, y1]]; default: the body's bounding box.
+    /// Generation region [[x0, y0], [x1, y1]]; default: the body's box as drawn
+    /// (`Scene::extent`, the same at every spacing).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub region: Option<[[f64; 2]; 2]>,
     #[serde(default)]

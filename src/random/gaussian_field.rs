@@ -26,11 +26,24 @@
 //! field depend on the machine a shard ran on; the scalar code gives the same bits on
 //! every machine, and a slope's field is small (the FFT is milliseconds).
 //!
-//! **On the particles** ([`PointField`]): the grid has the particle spacing and its
-//! origin at the lowest-left solid particle, so every particle of a lattice scene sits
-//! on a node and takes that node's value exactly. A point between nodes (none in the
-//! shipped scenes) takes the bilinear interpolation of its four nodes divided by the
-//! interpolant's exact standard deviation, so its marginal stays N(0, 1).
+//! **On the particles** ([`PointField`]): the grid does not depend on the particles. Its
+//! spacing is ℓ/[`NODES_PER_LENGTH`] and its first node is the lower-left corner of a
+//! box the caller gives (the scene's body as drawn, before its lattice is snapped to the
+//! spacing), with one node beyond the box's far edges; so one seed gives one grid
+//! field, and one value at a given point, whatever the particle spacing, and a refined
+//! replicate is the same rock. A point takes the bilinear interpolation of its four
+//! nodes divided by the interpolant's exact standard deviation, so its marginal stays
+//! N(0, 1) (a point on a node takes that node's value). The normalisation makes the
+//! interpolant a little smoother than the field: at ℓ/16 its correlation at τ = ℓ/2 is
+//! 0.396 on average instead of e⁻¹ = 0.368 (an effective ℓ 8% longer; 0.424, +16%, at
+//! ℓ/8; 0.48, +36%, at ℓ/4), which is well inside how well a rock mass's ℓ is ever
+//! known; a finer grid costs (ℓ/spacing)² nodes per ℓ² of body. The ratio does not
+//! depend on the particle spacing: the paper's slope (509 × 486 m) at ℓ = 30 m is a
+//! 273 × 261 grid at every spacing.
+//!
+//! **Size limit**: the torus has at most [`MAX_TORUS`] nodes (≈ 200 MB while a field is
+//! drawn); a correlation length too short for the box is an error that gives the grid
+//! it would need and the shortest ℓ that fits ([`check_fits`]).
 //!
 //! Determinism: the field is a pure function of the generator's state and the grid;
 //! the normals are drawn in a fixed order (node k takes normals 2k, 2k + 1 of the
@@ -46,8 +59,13 @@ use std::sync::Arc;
 /// variance, and its correlation is then off by about this share).
 pub const MAX_CLIPPED: f64 = 1e-3;
 
-/// The largest torus (nodes) an embedding may use: 2²² complex values, 64 MiB.
-const MAX_TORUS: usize = 1 << 22;
+/// The largest torus (nodes) an embedding may use: 2²² complex values, 64 MiB each for
+/// the eigenvalues' transform, the draw and its transposition buffer.
+pub const MAX_TORUS: usize = 1 << 22;
+
+/// Grid nodes per correlation length: a [`PointField`]'s grid spacing is ℓ/16 (see the
+/// module doc for why), whatever the particle spacing.
+pub const NODES_PER_LENGTH: f64 = 16.0;
 
 /// The Markov correlation exp(−2τ/ℓ) at distance `tau` for correlation length `ell`.
 pub fn markov_correlation(tau: f64, ell: f64) -> f64 {
@@ -69,6 +87,11 @@ fn fast_length(n: usize) -> usize {
         }
         m += 1;
     }
+}
+
+/// The first circulant torus (mx, my) of an `nx × ny` grid (before any enlargement).
+fn first_torus(nx: usize, ny: usize) -> (usize, usize) {
+    (fast_length(2 * (nx.max(1) - 1)), fast_length(2 * (ny.max(1) - 1)))
 }
 
 /// A generator of fields with correlation ρ on an `nx × ny` grid of spacing `spacing`.
@@ -115,7 +138,7 @@ impl GridField {
             return Err(format!("a field grid needs nodes and a spacing > 0 (got {nx} × {ny}, {spacing})"));
         }
         let mut planner = FftPlannerScalar::<f64>::new();
-        let (mut mx, mut my) = (fast_length(2 * (nx - 1)), fast_length(2 * (ny - 1)));
+        let (mut mx, mut my) = first_torus(nx, ny);
         if mx * my > MAX_TORUS {
             return Err(format!(
                 "a {nx} × {ny} field grid needs a circulant embedding larger than {MAX_TORUS} nodes; \
@@ -196,28 +219,116 @@ enum Site {
     Between([usize; 4], [f64; 4]),
 }
 
-/// A standard normal field with correlation exp(−2τ/ℓ) at fixed points (x[k], y[k]),
-/// on a grid of spacing `spacing` anchored at the lowest-left point (see the module
-/// doc). The value of a point depends on its position, not on the order of the points.
+/// The box a field covers, [[x0, y0], [x1, y1]] (either corner order is accepted).
+pub type FieldBox = [[f64; 2]; 2];
+
+/// The grid of a [`PointField`] over `bbox` for correlation length `ell`: its lower-left
+/// node (x0, y0), spacing ℓ/[`NODES_PER_LENGTH`] and node counts, which reach one node
+/// beyond the box's far edges. It depends on the box and ℓ alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldGrid {
+    pub x0: f64,
+    pub y0: f64,
+    pub spacing: f64,
+    pub nx: usize,
+    pub ny: usize,
+}
+
+impl FieldGrid {
+    pub fn new(bbox: FieldBox, ell: f64) -> Result<FieldGrid, String> {
+        if !(ell.is_finite() && ell > 0.0) {
+            return Err(format!("correlation length {ell} must be finite and > 0"));
+        }
+        if bbox.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(format!("the field's box {bbox:?} is not finite"));
+        }
+        let (x0, x1) = (bbox[0][0].min(bbox[1][0]), bbox[0][0].max(bbox[1][0]));
+        let (y0, y1) = (bbox[0][1].min(bbox[1][1]), bbox[0][1].max(bbox[1][1]));
+        let spacing = ell / NODES_PER_LENGTH;
+        let nodes = |lo: f64, hi: f64| ((hi - lo) / spacing + ON_NODE).floor() as usize + 2;
+        Ok(FieldGrid { x0, y0, spacing, nx: nodes(x0, x1), ny: nodes(y0, y1) })
+    }
+
+    /// The number of nodes of this grid's first circulant torus; a lower bound
+    /// 2(nx − 1)·2(ny − 1) when that alone exceeds [`MAX_TORUS`] (the exact FFT lengths
+    /// of huge grids are not worth finding).
+    pub fn torus_nodes(&self) -> f64 {
+        let bound = 4.0 * (self.nx as f64 - 1.0).max(1.0) * (self.ny as f64 - 1.0).max(1.0);
+        if bound > MAX_TORUS as f64 {
+            return bound;
+        }
+        let (mx, my) = first_torus(self.nx, self.ny);
+        (mx * my) as f64
+    }
+}
+
+/// Whether a field of correlation length `ell` over `bbox` fits in [`MAX_TORUS`] nodes;
+/// if not, a message with the grid it would need and the shortest ℓ that fits (to the
+/// mm above). Callers prefix the key that holds ℓ.
+pub fn check_fits(bbox: FieldBox, ell: f64) -> Result<(), String> {
+    let grid = FieldGrid::new(bbox, ell)?;
+    let nodes = grid.torus_nodes();
+    if nodes <= MAX_TORUS as f64 {
+        return Ok(());
+    }
+    let fits = |l: f64| FieldGrid::new(bbox, l).is_ok_and(|g| g.torus_nodes() <= MAX_TORUS as f64);
+    // The torus shrinks as ℓ grows: bisect between ℓ (too short) and a length that fits.
+    let (mut lo, mut hi) = (ell, ell.max(1e-3));
+    while !fits(hi) {
+        hi *= 2.0;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if fits(mid) { hi = mid } else { lo = mid }
+    }
+    let mut shortest = (hi * 1000.0).ceil() / 1000.0;
+    while !fits(shortest) {
+        shortest += 1e-3;
+    }
+    Err(format!(
+        "correlation length {ell} m over the body's {} × {} m box needs a {} × {} field grid \
+         (spacing ℓ/{NODES_PER_LENGTH} = {} m) whose circulant embedding has {nodes:.3e} nodes, more than \
+         the limit of {MAX_TORUS}; the shortest correlation length that fits this body is {shortest:.3} m",
+        (bbox[1][0] - bbox[0][0]).abs(),
+        (bbox[1][1] - bbox[0][1]).abs(),
+        grid.nx,
+        grid.ny,
+        grid.spacing,
+    ))
+}
+
+/// A standard normal field with correlation exp(−2τ/ℓ) at fixed points (x[k], y[k]) of
+/// a box, on the [`FieldGrid`] of that box and ℓ (see the module doc): the value of a
+/// point depends on its position, the box and ℓ, not on the other points or their order.
 pub struct PointField {
     grid: GridField,
+    frame: FieldGrid,
     sites: Vec<Site>,
 }
 
 impl PointField {
-    pub fn new(x: &[f64], y: &[f64], spacing: f64, ell: f64) -> Result<PointField, String> {
+    /// Errors when the points are empty or lie outside `bbox` (by more than a
+    /// millionth of the grid spacing), or the field does not fit ([`check_fits`]).
+    pub fn new(x: &[f64], y: &[f64], bbox: FieldBox, ell: f64) -> Result<PointField, String> {
         if x.len() != y.len() || x.is_empty() {
             return Err(format!("a field needs points: {} x and {} y coordinates", x.len(), y.len()));
         }
-        let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let (x0, y0) = (min(x), min(y));
-        // One node beyond the farthest point, for the interpolation.
-        let nodes = |lo: f64, hi: f64| ((hi - lo) / spacing + ON_NODE).floor() as usize + 2;
-        let (nx, ny) = (nodes(x0, max(x)), nodes(y0, max(y)));
+        check_fits(bbox, ell)?;
+        let frame = FieldGrid::new(bbox, ell)?;
+        let FieldGrid { x0, y0, spacing, nx, ny } = frame;
         let grid = GridField::new(nx, ny, spacing, ell)?;
+        let slack = 1e-6 * spacing;
+        let (bx1, by1) = (bbox[0][0].max(bbox[1][0]), bbox[0][1].max(bbox[1][1]));
+        if let Some(k) = (0..x.len())
+            .find(|&k| !(x[k] >= x0 - slack && x[k] <= bx1 + slack && y[k] >= y0 - slack && y[k] <= by1 + slack))
+        {
+            return Err(format!(
+                "point ({}, {}) lies outside the field's box [{x0}, {bx1}] × [{y0}, {by1}]",
+                x[k], y[k]
+            ));
+        }
         let locate = |v: f64, lo: f64, n: usize| {
-            let f = (v - lo) / spacing;
+            let f = ((v - lo) / spacing).max(0.0);
             let i = ((f + ON_NODE).floor() as usize).min(n - 2);
             let w = f - i as f64;
             (i, if w.abs() < ON_NODE { 0.0 } else { w })
@@ -247,7 +358,7 @@ impl PointField {
                 Site::Between(corners.map(|(a, b)| (j + b) * nx + i + a), corners.map(|c| weight(c) / sd))
             })
             .collect();
-        Ok(PointField { grid, sites })
+        Ok(PointField { grid, frame, sites })
     }
 
     /// One field at the points, from the normals of `rng` (see [`GridField::sample`]).
@@ -265,6 +376,11 @@ impl PointField {
     /// The grid behind the points.
     pub fn grid(&self) -> &GridField {
         &self.grid
+    }
+
+    /// Where that grid lies.
+    pub fn frame(&self) -> FieldGrid {
+        self.frame
     }
 }
 

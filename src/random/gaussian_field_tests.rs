@@ -163,45 +163,166 @@ fn statistics_do_not_depend_on_the_spacing() {
     assert!(coarse.3 > 3.0 * (1.0 / 16.0), "a correlated block varies far more than a white one");
 }
 
-/// Points on the lattice take their node's value exactly, the value of a point does not
-/// depend on the order of the points, a point between nodes keeps unit variance, and
-/// the same seed gives the same field.
+/// Points on a grid node take that node's value exactly, the value of a point does not
+/// depend on the order of the points or on which other points there are, and the same
+/// seed gives the same field.
 #[test]
-fn points_on_and_off_the_lattice() {
-    let (dx, ell) = (0.5, 3.0);
+fn points_on_and_off_the_nodes() {
+    let (ell, bbox) = (3.0, [[2.0, -1.0], [22.0, 14.0]]);
+    let g = ell / NODES_PER_LENGTH;
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for j in 0..30 {
         for i in 0..40 {
-            x.push(2.0 + (i as f64 + 0.5) * dx);
-            y.push(-1.0 + (j as f64 + 0.5) * dx);
+            x.push(2.0 + (i as f64 + 0.5) * 0.5);
+            y.push(-1.0 + (j as f64 + 0.5) * 0.5);
         }
     }
-    let field = PointField::new(&x, &y, dx, ell).unwrap();
+    // Two points on nodes (3, 5) and (7, 0) of the grid, last.
+    x.extend([2.0 + 3.0 * g, 2.0 + 7.0 * g]);
+    y.extend([-1.0 + 5.0 * g, -1.0]);
+    let field = PointField::new(&x, &y, bbox, ell).unwrap();
+    let frame = field.frame();
+    assert_eq!((frame.x0, frame.y0, frame.spacing), (2.0, -1.0, g));
+    assert_eq!((frame.nx, frame.ny), ((20.0 / g) as usize + 2, (15.0 / g) as usize + 2));
     let a = field.sample(&mut rng(5));
     assert_eq!(a, field.sample(&mut rng(5)));
     assert_ne!(a, field.sample(&mut rng(6)));
-    let g = field.grid().sample(&mut rng(5));
-    let nx = field.grid().nx;
-    assert_eq!(a[41], g[nx + 1], "a lattice point is its node");
+    let nodes = field.grid().sample(&mut rng(5));
+    let nx = frame.nx;
+    assert_eq!(a[1200], nodes[5 * nx + 3], "a point on a node is that node");
+    assert_eq!(a[1201], nodes[7]);
     // Reversed order: the same value at the same place.
     let (xr, yr): (Vec<f64>, Vec<f64>) = (x.iter().rev().copied().collect(), y.iter().rev().copied().collect());
-    let r = PointField::new(&xr, &yr, dx, ell).unwrap().sample(&mut rng(5));
+    let r = PointField::new(&xr, &yr, bbox, ell).unwrap().sample(&mut rng(5));
     assert!(a.iter().rev().zip(&r).all(|(p, q)| p == q));
-    // Points at cell centres between the nodes: still unit variance over many fields.
-    let (cx, cy): (Vec<f64>, Vec<f64>) =
-        (0..200).map(|k| (2.25 + 0.5 * (k % 20) as f64 + 0.25, -0.75 + 0.5 * (k / 20) as f64 + 0.25)).unzip();
-    let mut with_corners = (x.clone(), y.clone());
-    with_corners.0.extend(&cx);
-    with_corners.1.extend(&cy);
-    let between = PointField::new(&with_corners.0, &with_corners.1, dx, ell).unwrap();
-    let mut sum2 = 0.0;
-    let n = 200;
-    for s in 0..n {
-        let f = between.sample(&mut rng(1000 + s));
-        sum2 += f[1200..].iter().map(|z| z * z).sum::<f64>() / 200.0;
+    // Other points in the same box: the same values where they coincide.
+    let some = PointField::new(&x[100..200], &y[100..200], bbox, ell).unwrap().sample(&mut rng(5));
+    assert_eq!(some, a[100..200]);
+    // Points outside the box are refused, not extrapolated.
+    let e = PointField::new(&[1.0], &[0.0], bbox, ell).err().unwrap();
+    assert!(e.contains("outside the field's box"), "{e}");
+}
+
+/// Vertex lattices of spacing `dx` from (0.1, 0.2) filling [0, w] × [0, h].
+fn vertex_lattice(dx: f64, w: f64, h: f64) -> (Vec<f64>, Vec<f64>) {
+    let (nx, ny) = (((w - 0.1) / dx) as usize, ((h - 0.2) / dx) as usize);
+    (0..=ny).flat_map(|j| (0..=nx).map(move |i| (0.1 + i as f64 * dx, 0.2 + j as f64 * dx))).unzip()
+}
+
+/// One seed, one body, particles at spacing dx and dx/2: the field is one realisation
+/// in space, so every point the two lattices share (every coarse one) takes the same
+/// value, bit for bit, and the grids are the same. (With the grid at the particle
+/// spacing, as before, each spacing drew another realisation.)
+#[test]
+fn one_seed_is_one_field_at_any_spacing() {
+    let (w, h, ell) = (24.0, 16.0, 4.0);
+    let bbox = [[0.0, 0.0], [w, h]];
+    let dx = 0.5;
+    let (xc, yc) = vertex_lattice(dx, w, h);
+    let (xf, yf) = vertex_lattice(dx / 2.0, w, h);
+    let coarse = PointField::new(&xc, &yc, bbox, ell).unwrap();
+    let fine = PointField::new(&xf, &yf, bbox, ell).unwrap();
+    assert_eq!(coarse.frame(), fine.frame());
+    for seed in [3, 4] {
+        let (c, f) = (coarse.sample(&mut rng(seed)), fine.sample(&mut rng(seed)));
+        let at: std::collections::HashMap<(u64, u64), f64> =
+            xf.iter().zip(&yf).zip(&f).map(|((x, y), v)| ((x.to_bits(), y.to_bits()), *v)).collect();
+        let mut shared = 0;
+        for ((x, y), v) in xc.iter().zip(&yc).zip(&c) {
+            let fine_value = at.get(&(x.to_bits(), y.to_bits())).expect("every coarse point is a fine one");
+            assert_eq!(v.to_bits(), fine_value.to_bits(), "seed {seed} at ({x}, {y})");
+            shared += 1;
+        }
+        assert_eq!(shared, xc.len());
+        assert!(c.iter().any(|&v| v > 1.0) && c.iter().any(|&v| v < -1.0), "a field, not a constant");
     }
-    let var = sum2 / n as f64;
-    assert!((var - 1.0).abs() < 0.06, "variance between nodes {var}");
+}
+
+/// Off-node points (uniform in their cell), `per_field` pairs a distance `lag` apart in a
+/// random direction, each pair 2ℓ from the next (ρ ≤ e⁻⁴): returns (first, second) values
+/// over `seeds` fields of a 32ℓ × 32ℓ body.
+fn off_node_pairs(ell: f64, lag: f64, seeds: std::ops::Range<u64>) -> (Vec<f64>, Vec<f64>) {
+    use crate::random::dist::UniformSource;
+    let size = 32.0 * ell;
+    let bbox = [[0.0, 0.0], [size, size]];
+    let mut place = rng_for(77, Stream::Sampling);
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    let cells = (size / (2.0 * ell)) as usize;
+    for j in 0..cells {
+        for i in 0..cells {
+            let (px, py) = (
+                (i as f64 + 0.25 + 0.5 * place.next_uniform()) * 2.0 * ell,
+                (j as f64 + 0.25 + 0.5 * place.next_uniform()) * 2.0 * ell,
+            );
+            let theta = std::f64::consts::TAU * place.next_uniform();
+            x.extend([px, px + lag * theta.cos()]);
+            y.extend([py, py + lag * theta.sin()]);
+        }
+    }
+    let field = PointField::new(&x, &y, bbox, ell).unwrap();
+    let g = field.frame().spacing;
+    let off = |v: f64| ((v / g) - (v / g).round()).abs() > 1e-6;
+    assert!(x.iter().zip(&y).all(|(&a, &b)| off(a) || off(b)), "no point on a node");
+    let (mut first, mut second) = (Vec::new(), Vec::new());
+    for s in seeds {
+        let f = field.sample(&mut rng(s));
+        first.extend(f.iter().step_by(2));
+        second.extend(f.iter().skip(1).step_by(2));
+    }
+    (first, second)
+}
+
+/// Between the nodes the marginal is still N(0, 1), and through Φ the requested Weibull:
+/// 10 240 off-node points 2ℓ apart (ρ ≤ e⁻⁴ = 0.018: as good as independent), so
+/// the KS 0.1% critical value 1.95/√n = 0.019 holds (bound 0.025 for the small
+/// dependence); the variance within 0.05 (its standard error is 0.014). The bilinear
+/// value without its normalisation has variance 0.77–1 (0.89 on average), which the
+/// variance bound catches.
+#[test]
+fn marginal_between_nodes_is_normal_and_weibull() {
+    let (z, _) = off_node_pairs(1.0, 0.5, 0..40);
+    let n = z.len();
+    assert_eq!(n, 10_240);
+    let var = z.iter().map(|v| v * v).sum::<f64>() / n as f64;
+    assert!((var - 1.0).abs() < 0.05, "variance {var}");
+    let d = ks(&mut z.clone(), |x| normal_cdf_pair(x).0);
+    assert!(d < 0.025, "KS normal {d}");
+    let (m, value) = (10.0, 2.5e6);
+    let x0 = weibull_scale(value, m, WeibullMeanIs::Mean);
+    let mut w: Vec<f64> = z.iter().map(|&z| x0 * exponential_of_normal(z).powf(1.0 / m)).collect();
+    let d = ks(&mut w, |x| 1.0 - (-(x / x0).powf(m)).exp());
+    assert!(d < 0.025, "KS Weibull {d}");
+}
+
+/// The correlation at τ = ℓ/2 between off-node points in random directions is e⁻¹ =
+/// 0.368, plus the interpolant's smoothing (+0.028 on average at ℓ/16, module doc): over
+/// 10 240 pairs the standard error is ≈ √((1 + ρ²)/n) = 0.011, so the bound 0.07 is
+/// ≥ 3.8 of them beyond the bias, while ℓ off by a factor 2 gives e⁻² = 0.135 or
+/// e⁻⁰·⁵ = 0.607 (and a grid spacing of ℓ/8 or ℓ/4 instead of ℓ/16 gives 0.424 or 0.48,
+/// the last one outside too).
+#[test]
+fn correlation_at_half_a_length_between_nodes() {
+    for ell in [1.0, 2.5] {
+        let (a, b) = off_node_pairs(ell, 0.5 * ell, 100..140);
+        let r = a.iter().zip(&b).map(|(p, q)| p * q).sum::<f64>() / a.len() as f64;
+        let expected = (-1f64).exp();
+        assert!((r - expected).abs() < 0.07, "ℓ = {ell}: ρ(ℓ/2) = {r}, e⁻¹ = {expected}");
+    }
+}
+
+/// A correlation length too short for the body is a clear error with the grid it needs
+/// and the shortest length that fits; that length fits, and a slightly shorter one not.
+#[test]
+fn too_short_a_correlation_length_names_the_shortest_that_fits() {
+    let bbox = [[0.0, 0.0], [509.0, 486.0]];
+    assert!(check_fits(bbox, 30.0).is_ok());
+    let e = check_fits(bbox, 2.0).unwrap_err();
+    assert!(e.contains("field grid") && e.contains(&format!("the limit of {MAX_TORUS}")), "{e}");
+    let shortest: f64 = e.rsplit("fits this body is ").next().unwrap().trim_end_matches(" m").parse().unwrap();
+    assert!(shortest > 2.0 && shortest < 10.0, "{e}");
+    assert!(check_fits(bbox, shortest).is_ok(), "{e}");
+    assert!(check_fits(bbox, shortest - 0.01).is_err(), "{e}");
+    assert!(PointField::new(&[1.0], &[1.0], bbox, 2.0).is_err());
 }
 
 /// A correlation length longer than the body still embeds (by padding the torus, or
@@ -231,8 +352,10 @@ fn spec(ell: Option<f64>) -> Heterogeneity {
 }
 
 /// Through `heterogeneous_fields`: ℓ = 0 is the per-particle model, ℓ > 0 correlates
-/// neighbours (Weibull correlation ≈ 0.815 at τ = 0.1ℓ for m = 10) while each property
-/// keeps its own independent field and its mean.
+/// neighbours (at τ = 0.1ℓ the field's exp(−0.2) = 0.819, 0.815 for the Weibull values
+/// of m = 10, and the interpolant between nodes ℓ/16 apart a little more, 0.87 on
+/// average: between 0.80 and 0.91) while each property keeps its own independent field
+/// and its mean.
 #[test]
 fn weibull_fields_with_a_correlation_length() {
     use HeterogeneousProperty::*;
@@ -240,7 +363,7 @@ fn weibull_fields_with_a_correlation_length() {
     let x: Vec<f64> = (0..nx * ny).map(|k| (k % nx) as f64 * dx).collect();
     let y: Vec<f64> = (0..nx * ny).map(|k| (k / nx) as f64 * dx).collect();
     let base = BTreeMap::from([(YoungsModulus, vec![1e9; nx * ny]), (Cohesion, vec![2e5; nx * ny])]);
-    let pos = Positions { x: &x, y: &y, spacing: dx };
+    let pos = Positions { x: &x, y: &y, bbox: [[0.0, 0.0], [12.0, 12.0]] };
     let neighbour_corr = |f: &[f64], mean: f64| {
         let sd = (f.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / f.len() as f64).sqrt();
         let z: Vec<f64> = f.iter().map(|v| (v - mean) / sd).collect();
@@ -255,7 +378,7 @@ fn weibull_fields_with_a_correlation_length() {
     // 144 m² of a field with ℓ = 1 m: ≈ 90 independent patches, CV 0.12: SE 1.3%.
     assert!((mean / 2e5 - 1.0).abs() < 0.05, "mean {mean}");
     let r = neighbour_corr(c, 2e5);
-    assert!((r - 0.815).abs() < 0.04, "neighbour correlation {r}");
+    assert!(r > 0.80 && r < 0.91, "neighbour correlation {r}");
     // E and c are independent fields.
     let e: Vec<f64> = red[&YoungsModulus].iter().map(|v| v / 1e9 - 1.0).collect();
     let cc: Vec<f64> = c.iter().map(|v| v / 2e5 - 1.0).collect();

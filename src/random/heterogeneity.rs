@@ -11,8 +11,10 @@ pub struct Heterogeneity {
     pub properties: Vec<HeterogeneousProperty>,
     /// Whether the material's value is the Weibull scale x0 or its mean.
     pub mean_is: WeibullMeanIs,
-    /// Correlation length ℓ (m) of the field; absent or 0: one independent draw per
-    /// particle (the paper's model). See `gaussian_field`.
+    /// Correlation length ℓ (m) of the field: > 0, a random field in space, the same at
+    /// every spacing (`gaussian_field`); 0, one independent draw per particle (the
+    /// paper's model, whose effect depends on the spacing). Required by the study
+    /// validation (a physical property has no default); absent is read as 0 here.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub correlation_length: Option<f64>,
 }

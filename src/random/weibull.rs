@@ -9,15 +9,16 @@
 //! the material value as x0 (the paper's symbol), `mean` takes it as the mean, so
 //! x0 = value/Γ(1 + 1/m).
 //!
-//! **Correlation length** (`heterogeneity.correlation_length` ℓ, not in the paper):
-//! absent or 0, every particle draws independently (the paper's model), so the field's
-//! correlation length is the particle spacing and refining the spacing changes the
-//! rock mass (finer means more, smaller weak spots). With ℓ > 0 each property is a
-//! stationary standard Gaussian field Z with correlation exp(−2τ/ℓ)
-//! ([`super::gaussian_field`]) mapped to the same Weibull marginal through the normal
-//! CDF: x = x0·(−ln(1 − Φ(Z)))^(1/m), i.e. inversion with the uniform Φ(Z), so each
-//! particle's value is exactly Weibull(m, x0) and its statistics do not depend on the
-//! spacing. ℓ is the Gaussian field's correlation length; the Weibull values' own
+//! **Correlation length** (`heterogeneity.correlation_length` ℓ, not in the paper; the
+//! study must give it): 0, every particle draws independently (the paper's model), so
+//! the field's correlation length is the particle spacing and refining the spacing
+//! changes the rock mass (finer means more, smaller weak spots). With ℓ > 0 each property
+//! is a stationary standard Gaussian field Z with correlation exp(−2τ/ℓ)
+//! ([`super::gaussian_field`]) on a grid fixed by ℓ and the body's box, not by the
+//! particles, mapped to the same Weibull marginal through the normal CDF:
+//! x = x0·(−ln(1 − Φ(Z)))^(1/m), i.e. inversion with the uniform Φ(Z), so each particle's
+//! value is exactly Weibull(m, x0), and a particle at the same place takes the same value
+//! at any spacing. ℓ is the Gaussian field's correlation length; the Weibull values' own
 //! (Pearson) correlation is slightly lower (for m = 10, 0.363 instead of e⁻¹ = 0.368 at
 //! τ = ℓ/2), the usual price of a translation field.
 //!
@@ -27,9 +28,10 @@
 //! Fields are generated sequentially, so they depend only on the seed and the particles
 //! (their order, per particle; their positions, with ℓ > 0), never on the thread
 //! count; listing another property does not change this one's field.
+//! `correlation_length` absent is treated as 0 here; the study validation requires it.
 
 use super::dist::UniformSource;
-use super::gaussian_field::{PointField, exponential_of_normal};
+use super::gaussian_field::{FieldBox, PointField, exponential_of_normal};
 use super::heterogeneity::{Heterogeneity, HeterogeneousProperty, WeibullMeanIs};
 use super::streams::{Stream, rng_for};
 use std::collections::BTreeMap;
@@ -95,12 +97,13 @@ pub fn weibull_field(n: usize, value: f64, m: f64, mean_is: WeibullMeanIs, rng: 
 }
 
 /// Where the particles are, for a field with a correlation length: their positions
-/// (in the order of the base values) and the lattice spacing they sit on.
+/// (in the order of the base values) and the box the field covers, which must not
+/// depend on the particle spacing (the scene's body as drawn) and hold every position.
 #[derive(Debug, Clone, Copy)]
 pub struct Positions<'a> {
     pub x: &'a [f64],
     pub y: &'a [f64],
-    pub spacing: f64,
+    pub bbox: FieldBox,
 }
 
 /// Per-particle heterogeneous fields for every property listed in `spec`.
@@ -112,7 +115,8 @@ pub struct Positions<'a> {
 /// `weibull_scale(base[p][i])·(−ln u_i)^(1/m)` with u_i the i-th uniform of
 /// `Stream::Heterogeneity(p)` under `seed` (with a constant base this equals
 /// [`weibull_field`] on that stream). With ℓ > 0, u_i = 1 − Φ(Z_i) instead, Z the
-/// correlated Gaussian field at `positions` (required then) drawn from that stream.
+/// correlated Gaussian field at `positions` (required then) drawn from that stream on
+/// the grid of ℓ and `positions.bbox`.
 pub fn heterogeneous_fields(
     spec: &Heterogeneity,
     base: &BTreeMap<HeterogeneousProperty, Vec<f64>>,
@@ -150,7 +154,7 @@ pub fn heterogeneous_fields(
             if pos.x.len() != n || pos.y.len() != n {
                 return Err(format!("heterogeneity: {n} values but {} positions", pos.x.len()));
             }
-            Some(PointField::new(pos.x, pos.y, pos.spacing, ell).map_err(|e| format!("heterogeneity: {e}"))?)
+            Some(PointField::new(pos.x, pos.y, pos.bbox, ell).map_err(|e| format!("heterogeneity: {e}"))?)
         }
     };
     for &p in &spec.properties {

@@ -94,7 +94,7 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
         (
             "brittle_weibull_fissures",
             &[
-                "heterogeneity={weibull_m: 10, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean}",
+                "heterogeneity={weibull_m: 10, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean, correlation_length: 0}",
                 "fissures={count: 8, length: 0.02, dip: {uniform: {min: 20, max: 70}}}",
             ],
         ),

@@ -56,19 +56,20 @@ pub fn assign_strength(p: &mut Particles, m: &Material) {
 
 /// Eq. 14: each listed property of each solid particle drawn from its Weibull
 /// distribution (random::weibull), in particle order, from the run seed's sub-streams;
-/// with a correlation length, as a Weibull field over the solids' positions on their
-/// lattice of spacing `dx`.
+/// with a correlation length, as a Weibull field in space over `bbox`, the body's box as
+/// the study draws it (`Scene::extent`), which does not depend on the spacing: the same
+/// seed gives a particle at the same place the same value at any spacing.
 pub fn apply_heterogeneity(
     p: &mut Particles,
     spec: &Heterogeneity,
     m: &Material,
-    dx: f64,
+    bbox: [[f64; 2]; 2],
     seed: u64,
 ) -> anyhow::Result<()> {
     let solids: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Solid).collect();
     let xs: Vec<f64> = solids.iter().map(|&i| p.x[i]).collect();
     let ys: Vec<f64> = solids.iter().map(|&i| p.y[i]).collect();
-    let positions = Positions { x: &xs, y: &ys, spacing: dx };
+    let positions = Positions { x: &xs, y: &ys, bbox };
     let mut base = BTreeMap::new();
     for &prop in &spec.properties {
         let value = match prop {

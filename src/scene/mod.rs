@@ -26,7 +26,9 @@ use crate::study::schema::{Coupling, DamagedContact, Eos, Fracture, MaterialMode
 /// coupling": chosen on the specimen and slope comparisons).
 pub const DEFAULT_COUPLING: Coupling = Coupling::Pairwise;
 
-/// Where the body is: its bounding box and size (before any motion).
+/// Where the body is: the bounding box of its particle lattice (snapped to the spacing)
+/// and size, before any motion. The box as drawn, the same at every spacing, is
+/// `Scene::extent`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Body {
     pub x0: f64,
@@ -81,14 +83,16 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
         plate::set_initial_velocity(s, &mut particles, &elastic);
     }
     material::assign_strength(&mut particles, &study.material);
+    // The body as drawn, not as snapped to the lattice: the random fields and the
+    // default fissure region must not move with the spacing.
+    let extent = study.scene.extent();
     if let Some(het) = &study.heterogeneity {
-        material::apply_heterogeneity(&mut particles, het, &study.material, dx, seed)?;
+        material::apply_heterogeneity(&mut particles, het, &study.material, extent, seed)?;
     }
     let fissures = match &study.fissures {
         Some(spec) => {
-            let bbox = [[body.x0, body.y0], [body.x1, body.y1]];
             let list =
-                crate::random::fissures::generate(spec, bbox, seed).map_err(|e| anyhow::anyhow!("fissures: {e}"))?;
+                crate::random::fissures::generate(spec, extent, seed).map_err(|e| anyhow::anyhow!("fissures: {e}"))?;
             let xi = match spec.band {
                 FissureBand::Joint => 1.0,
                 FissureBand::Void => 0.0,

@@ -185,6 +185,33 @@ impl Scene {
         }
     }
 
+    /// The body's box [[x0, y0], [x1, y1]] as the study draws it, before the particle
+    /// lattice is snapped to the spacing (every solid particle's centre lies in it): the
+    /// same at every spacing, so the random fields and the default fissure region are
+    /// anchored to it. A slope's is its outline's (`scene::slope::outline`), a plate's
+    /// includes its clamped part.
+    pub fn extent(&self) -> [[f64; 2]; 2] {
+        match self {
+            Scene::Column(s) => [[0.0, 0.0], [s.width, s.height]],
+            Scene::Specimen(s) => [[0.0, 0.0], [s.width, s.height]],
+            Scene::Plate(s) => [[-s.clamp_length, -0.5 * s.thickness], [s.length, 0.5 * s.thickness]],
+            Scene::Slope(s) => match &s.polygon {
+                Some(poly) => {
+                    let range =
+                        |k: usize| poly.iter().fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v[k]), a.1.max(v[k])));
+                    let ((x0, x1), (y0, y1)) = (range(0), range(1));
+                    [[x0, y0], [x1, y1]]
+                }
+                None => {
+                    let (h, beta) = (s.height.unwrap_or(0.0), s.angle.unwrap_or(90.0));
+                    let run = if beta >= 90.0 { 0.0 } else { h / beta.to_radians().tan() };
+                    let x_end = s.toe.unwrap_or(0.0) + run + s.crest.unwrap_or(0.0);
+                    [[0.0, 0.0], [x_end, s.base.unwrap_or(0.0) + h]]
+                }
+            },
+        }
+    }
+
     pub fn resolution(&self) -> Resolution {
         let (spacing, smoothing_ratio) = match self {
             Scene::Column(s) => (s.spacing, s.smoothing_ratio),

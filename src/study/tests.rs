@@ -300,7 +300,7 @@ fn sections_are_range_checked() {
             "studies/t.yaml:15: unknown key fissures.traces[0].angle",
         ),
         (
-            "heterogeneity: {weibull_m: 0, properties: [cohesion], mean_is: scale}\n",
+            "heterogeneity: {weibull_m: 0, properties: [cohesion], mean_is: scale, correlation_length: 0}\n",
             "studies/t.yaml:14: heterogeneity.weibull_m = 0 is out of range: allowed m > 0",
         ),
         (
@@ -318,7 +318,8 @@ fn sections_are_range_checked() {
     let e = error(
         &text(
             &[],
-            "heterogeneity: {weibull_m: 3, properties: [youngs_modulus, cohesion, youngs_modulus], mean_is: mean}\n",
+            "heterogeneity: {weibull_m: 3, properties: [youngs_modulus, cohesion, youngs_modulus], mean_is: mean, \
+             correlation_length: 0}\n",
         ),
         &[],
     );
@@ -329,6 +330,29 @@ fn sections_are_range_checked() {
         "{e}"
     );
     assert!(e.contains("heterogeneity.properties[2] = youngs_modulus is listed twice"), "{e}");
+}
+
+/// `heterogeneity.correlation_length` is required (a physical property has no default):
+/// its absence is refused at the block's line with both options; 0 and a length are
+/// accepted, also through `--set`; a length too short for the body's field grid is
+/// refused with the shortest that fits.
+#[test]
+fn heterogeneity_needs_a_correlation_length() {
+    let block = "heterogeneity:\n  weibull_m: 10\n  properties: [youngs_modulus]\n  mean_is: mean\n";
+    let e = error(&text(&[], block), &[]);
+    assert!(e.starts_with("studies/t.yaml:14: heterogeneity.correlation_length is required with heterogeneity"), "{e}");
+    assert!(e.contains("a length in metres > 0") && e.contains("or 0 for one independent draw per particle"), "{e}");
+    for ell in ["0", "0.5"] {
+        let study = load(&text(&[], &format!("{block}  correlation_length: {ell}\n")), &[]).unwrap().study;
+        assert_eq!(study.heterogeneity.unwrap().correlation_length, Some(ell.parse().unwrap()));
+        let set = format!("heterogeneity.correlation_length={ell}");
+        let study = load(&text(&[], block), &[&set]).unwrap().study;
+        assert_eq!(study.heterogeneity.unwrap().correlation_length, Some(ell.parse().unwrap()));
+    }
+    // The column is 1 × 2 m: ℓ = 1 mm needs a 16 002 × 32 002 grid.
+    let e = error(&text(&[], &format!("{block}  correlation_length: 0.001\n")), &[]);
+    assert!(e.starts_with("studies/t.yaml:18: heterogeneity.correlation_length = 0.001: correlation length"), "{e}");
+    assert!(e.contains("field grid") && e.contains("the shortest correlation length that fits this body is"), "{e}");
 }
 
 const SLOPE: &str = "\

@@ -45,7 +45,7 @@ pub(crate) fn validate(study: &Study) -> Vec<Problem> {
         c.range("fracture.residual_friction_angle", phi, B::Closed(0.0), B::Open(90.0), "φ_r", "°");
     }
     if let Some(h) = &study.heterogeneity {
-        check_heterogeneity(&mut c, h, &study.material);
+        check_heterogeneity(&mut c, h, &study.material, &study.scene);
     }
     if let Some(f) = &study.fissures {
         check_fissures(&mut c, f);

@@ -8,7 +8,7 @@ use std::collections::BTreeSet;
 
 use crate::study::checker::{B, Checker, model_name, num};
 use crate::study::schema::{
-    Dist, Fissures, Fracture, Heterogeneity, HeterogeneousProperty, Material, MaterialModel, RandomDist,
+    Dist, Fissures, Fracture, Heterogeneity, HeterogeneousProperty, Material, MaterialModel, RandomDist, Scene,
 };
 
 pub(crate) fn check_material(c: &mut Checker, m: &Material) {
@@ -91,10 +91,34 @@ pub(crate) fn check_material(c: &mut Checker, m: &Material) {
     }
 }
 
-pub(crate) fn check_heterogeneity(c: &mut Checker, h: &Heterogeneity, m: &Material) {
+/// `heterogeneity.correlation_length` has no default (a physical property of the rock
+/// mass, not a numerical choice): a length > 0 that fits the body's field grid
+/// (`random::gaussian_field::check_fits`), or 0 for the paper's one draw per particle.
+pub(crate) fn check_heterogeneity(c: &mut Checker, h: &Heterogeneity, m: &Material, scene: &Scene) {
     c.range("heterogeneity.weibull_m", h.weibull_m, B::Open(0.0), B::Free, "m", "");
-    if let Some(ell) = h.correlation_length {
-        c.range("heterogeneity.correlation_length", ell, B::Closed(0.0), B::Free, "ℓ", "m");
+    const KEY: &str = "heterogeneity.correlation_length";
+    match h.correlation_length {
+        None => c.fail(
+            KEY,
+            format!(
+                "{KEY} is required with heterogeneity: a length in metres > 0 for a random field in \
+                 space (the same rock mass at every spacing), or 0 for one independent draw per particle \
+                 (the paper's model, whose effect depends on scene.spacing); it has no default because \
+                 it is a property of the rock, not of the model"
+            ),
+        ),
+        Some(ell) => {
+            let bbox = scene.extent();
+            let sized =
+                bbox.iter().flatten().all(|v| v.is_finite()) && bbox[1][0] > bbox[0][0] && bbox[1][1] > bbox[0][1];
+            if c.range(KEY, ell, B::Closed(0.0), B::Free, "ℓ", "m")
+                && ell > 0.0
+                && sized
+                && let Err(e) = crate::random::gaussian_field::check_fits(bbox, ell)
+            {
+                c.fail(KEY, format!("{KEY} = {}: {e}; allowed ℓ = 0 or ℓ at least that", num(ell)));
+            }
+        }
     }
     if h.properties.is_empty() {
         c.fail(

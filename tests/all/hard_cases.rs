@@ -96,7 +96,7 @@ fn brittle_rock_without_tension_or_very_heterogeneous_cracks_and_says_so() {
         vec!["scene.spacing=1.0", "material.tensile_strength=0.0"],
         vec![
             "scene.spacing=1.0",
-            "heterogeneity={weibull_m: 1.5, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean}",
+            "heterogeneity={weibull_m: 1.5, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean, correlation_length: 0}",
         ],
     ];
     for sets in weak {
