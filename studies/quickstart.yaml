@@ -45,6 +45,7 @@ material:
 gravity: 9.81
 fissures:
   count: 6
+  region: [[0, 0], [27, 25]]  # the 1 m lattice's box, where these fissures were drawn before the default became the outline's (26.55 m wide): the runs the README shows
   length: {normal: {mean: 6.0, sd: 1.0}}
   dip: {normal: {mean: 45.0, sd: 10.0}}
 analysis:

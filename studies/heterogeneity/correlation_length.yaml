@@ -9,7 +9,8 @@
 #   correlation_length 0: one draw per particle (the paper's model): finer spacing
 #     means more, smaller weak spots, so the rock mass itself changes with dx;
 #   correlation_length 2 m: a Gaussian random field with correlation exp(-2 tau / l)
-#     mapped to the same Weibull marginal: the same rock mass at any spacing.
+#     mapped to the same Weibull marginal, sampled at the particles from a grid fixed
+#     by l and the body: the same rock mass, the same realisation, at any spacing.
 # 4 replicates per case (new fields per replicate, common to all cases).
 name: heterogeneity-correlation-length
 seed: 3
@@ -31,7 +32,11 @@ material:
   friction_angle: 35.0
 gravity: 9.81
 fracture: {coupling: pairwise, damaged: contact}
-heterogeneity: {weibull_m: 10, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean}
+heterogeneity:
+  weibull_m: 10
+  properties: [youngs_modulus, cohesion, tensile_strength]
+  mean_is: mean
+  correlation_length: 2.0  # m, a quarter of the slope height; the design also runs 0 (the paper's per particle)
 analysis:
   method: gravity_increase
   start: 1.0

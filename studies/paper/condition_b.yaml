@@ -62,6 +62,7 @@ heterogeneity:
   weibull_m: 10.0
   properties: [youngs_modulus, cohesion, tensile_strength]
   mean_is: mean
+  correlation_length: 30.0  # m, a rock-mass field: above jointed rock's ~14 m representative volume, 5 spacings at 6 m (README, "Heterogeneity with a correlation length")
 fissures:
   friction_angle: 40.0
   count: 20

@@ -27,6 +27,7 @@ heterogeneity:
   weibull_m: 10.0
   properties: [youngs_modulus, cohesion, tensile_strength]
   mean_is: mean
+  correlation_length: 0.0  # one draw per particle: the paper's model, to reproduce its specimen figures
 numerics:
   artificial_stress: 0.0
   kernel_correction: true     # as validated on studies/validation/ucs_homogeneous.yaml
