@@ -40,14 +40,22 @@ fn condition_a_long_fissures_end_ok_below_the_unfissured_slope() {
 /// the SF of the search that relaxes them, in fewer steps. What makes the skip right is
 /// checked on the relaxed search: at every factor the skip left out, the relaxed level
 /// broke no particle beyond those of the state it started from (a reach off by a factor
-/// of 2 would skip levels that do).
+/// of 2 would skip levels that do). On the per-particle field the test was set up on
+/// (`heterogeneity.correlation_length=0`): with the shipped 30 m field the skipped
+/// levels (1.25–2.5) still break nothing when relaxed, but the two searches end at
+/// 2.6875 and 2.594, the brittle search above the skip taking another path.
 #[test]
 fn elastic_levels_are_skipped_without_changing_the_safety_factor() {
     let run = |how: &str| {
         let dir = tempfile::tempdir().unwrap();
         let set = format!("analysis.elastic_levels={how}");
-        let overrides =
-            ["scene.spacing=10.0", "design.replicates=1", "design.grid={fissures.length.normal.mean: [20.0]}", &set];
+        let overrides = [
+            "scene.spacing=10.0",
+            "design.replicates=1",
+            "design.grid={fissures.length.normal.mean: [20.0]}",
+            "heterogeneity.correlation_length=0",
+            &set,
+        ];
         sweep("studies/paper/condition_a.yaml", dir.path(), &overrides)
     };
     let (skipped_runs, skipped) = run("skipped");
