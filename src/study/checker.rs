@@ -111,6 +111,17 @@ pub(crate) fn approx(v: f64) -> String {
     }
 }
 
+/// An upper limit to four significant digits, rounded down so that the value printed is
+/// itself allowed (`approx(2/3)` is 0.6667, above the limit; this gives 0.6666).
+pub(crate) fn approx_at_most(v: f64) -> String {
+    let rounded = approx(v);
+    if rounded.parse::<f64>().is_ok_and(|r| r <= v) || v == 0.0 || !v.is_finite() {
+        return rounded;
+    }
+    let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
+    approx((v * scale).floor() / scale)
+}
+
 pub(crate) fn model_name(m: MaterialModel) -> &'static str {
     match m {
         MaterialModel::Elastic => "elastic",
@@ -132,6 +143,10 @@ mod tests {
         assert_eq!(num(-1.0), "-1");
         assert_eq!(approx(1.0 / 3.0), "0.3333");
         assert_eq!(approx(2.0 / 3.0 * 100.0), "66.67");
+        assert_eq!(approx_at_most(2.0 / 3.0), "0.6666");
+        assert_eq!(approx_at_most(0.5), "0.5");
+        assert_eq!(approx_at_most(1.0 / 3.0), "0.3333");
+        assert_eq!(approx_at_most(2.0e7 / 3.0), "6.666e6");
         assert_eq!(approx(5.0), "5");
         assert_eq!(approx(1e5), "1e5");
         assert_eq!(approx(1.5e-7), "1.5e-7");

@@ -382,7 +382,7 @@ fn slopes_and_other_scenes() {
     let e = load(SLOPE, &["scene.angle=95"]).unwrap_err().to_string();
     assert_eq!(e, "studies/t.yaml: --set scene.angle: scene.angle = 95 is out of range: allowed 0 < β ≤ 90°");
     let e = load(SLOPE, &["scene.base=2"]).unwrap_err().to_string();
-    assert!(e.contains("scene.spacing = 1 is out of range: allowed 0 < dx ≤ 0.6667 m, at most a third of the smallest body dimension (scene.base = 2)"), "{e}");
+    assert!(e.contains("scene.spacing = 1 is out of range: allowed 0 < dx ≤ 0.6666 m, at most a third of the smallest body dimension (scene.base = 2)"), "{e}");
     let plate = "name: p\nseed: 1\nscene: {kind: plate, length: 0.2, thickness: 0.02, spacing: 0.002, clamp_length: 0.04, tip_velocity_ratio: 1.0}\nmaterial: {model: elastic, density: 1000, youngs_modulus: 2.0e6, poisson_ratio: 0.3975}\ngravity: 0\n";
     let e = load(plate, &[]).unwrap_err().to_string();
     assert_eq!(e, "studies/t.yaml:3: scene.tip_velocity_ratio = 1 is out of range: allowed 0 < V_f/c0 < 1");

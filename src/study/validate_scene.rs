@@ -5,7 +5,7 @@
 //! that the thinnest part of the body has at least three particles across it; fewer
 //! cannot carry a stress gradient (bending of the plate, the stress of a column).
 
-use crate::study::checker::{B, Checker, approx, num};
+use crate::study::checker::{B, Checker, approx_at_most, num};
 use crate::study::schema::{Scene, SlopeScene};
 
 pub(crate) fn check_scene(c: &mut Checker, scene: &Scene) {
@@ -55,7 +55,7 @@ pub(crate) fn check_scene(c: &mut Checker, scene: &Scene) {
                      of the smallest body dimension ({key} = {}), so that the body is at least \
                      three particles thick",
                     num(res.spacing),
-                    approx(limit),
+                    approx_at_most(limit),
                     num(*min)
                 ),
             );
