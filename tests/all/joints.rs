@@ -434,12 +434,15 @@ fn joint_contact_is_bit_identical_for_one_and_two_threads() {
 
 /// A wedge on a cohesionless joint dipping 35° with φ_j = 30° slides at F = 1: the run
 /// is `unstable_at_start`, and its message names the fissure and why (steeper than its
-/// friction angle, no cohesion), as a user needs to act on it.
+/// friction angle, no cohesion), as a user needs to act on it. The joints stick in the
+/// geostatic state, so the block starts to slide within the level at F = 1, under the
+/// adaptive damping: by 6,000 steps it has slipped less than the 0.1 m that is named
+/// (half the 0.2 m collapse threshold), by 10,000 0.15 m.
 #[test]
 fn unstable_at_start_names_the_sliding_fissure() {
     let r = crate::common::run_study(
         "studies/validation/planar_wedge.yaml",
-        &["fissures.cohesion=0", "run.max_steps=6000"],
+        &["fissures.cohesion=0", "run.max_steps=10000"],
     );
     let m = r.message();
     assert_eq!(r.status(), "unstable_at_start", "{m}");
