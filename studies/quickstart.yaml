@@ -12,11 +12,14 @@
 # Fissure faces are frictional joints (fissures.friction_angle, default 30 deg;
 # fissures.cohesion, default 0; README "Joints"), and the particles on a fissure are
 # rock with the fissure as a weak plane (fissures.band, default joint): all 6 runs
-# end ok, SF 3.0-4.5 against 4.25 without fissures (README "Quickstart"; a run whose
+# end ok, SF 3.25-4.75 against 4.5 without fissures (README "Quickstart"; a run whose
 # cohesionless fissure daylights steeper than its friction angle would end
 # `unstable_at_start`, its error column naming the fissure). About a minute on two
-# cores, set-up included (measured on an idle machine: 59 s on 2026-12-17, 79 s on
-# 2026-12-18 with the same answers).
+# cores, set-up included (47 s on an idle machine, 2026-12-25).
+#
+# Poisson's ratio 0.3 keeps the level ground behind the slope elastic under its own
+# K0 loading to F = 10.4, far above every SF here, so gravity increase judges the slope
+# and not the far field (`iksph run` notes a study where it does not).
 #
 # Deliberately coarse and loosely converged (tolerance 0.25 on SF, equilibrium 1e-3,
 # at most 20,000 steps a level)
@@ -38,14 +41,13 @@ material:
   model: mohr_coulomb
   density: 2500.0
   youngs_modulus: 1.0e9
-  poisson_ratio: 0.25
+  poisson_ratio: 0.3  # K0 = 0.43: level ground elastic to F = 10.4 (0.25 gives K0 = 0.33, phi = 30's active pressure: it yields from F = 1.98)
   cohesion: 1.5e5
   friction_angle: 30.0
   dilation_angle: 0.0
 gravity: 9.81
 fissures:
   count: 6
-  region: [[0, 0], [27, 25]]  # the 1 m lattice's box, where these fissures were drawn before the default became the outline's (26.55 m wide): the runs the README shows
   length: {normal: {mean: 6.0, sd: 1.0}}
   dip: {normal: {mean: 45.0, sd: 10.0}}
 analysis:
