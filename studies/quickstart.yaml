@@ -9,8 +9,8 @@
 # (mean 4 m) and long (mean 8 m) fissures, 3 replicates each. Replicate r of both
 # cases uses the same random draws (common random numbers).
 #
-# Fissure faces are frictional joints (fissures.friction_angle, default 30 deg;
-# fissures.cohesion, default 0; README "Joints"), and the particles on a fissure are
+# Fissure faces are frictional joints (fissures.friction_angle 30 deg and
+# fissures.cohesion 0, both required; README "Joints"), and the particles on a fissure are
 # rock with the fissure as a weak plane (fissures.band, default joint): all 6 runs
 # end ok, SF 3.25-4.75 against 4.5 without fissures (README "Quickstart"; a run whose
 # cohesionless fissure daylights steeper than its friction angle would end
@@ -48,6 +48,8 @@ material:
 gravity: 9.81
 fissures:
   count: 6
+  friction_angle: 30.0  # smooth rock joints' basic friction (Barton & Choubey 1977: 25-35°)
+  cohesion: 0.0  # open joints: a block steeper than 30° slides (unstable_at_start, naming the fissure)
   length: {normal: {mean: 6.0, sd: 1.0}}
   dip: {normal: {mean: 45.0, sd: 10.0}}
 analysis:

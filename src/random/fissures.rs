@@ -312,11 +312,13 @@ pub struct Fissures {
     #[serde(default)]
     pub generator: FissureGenerator,
     /// Friction angle φ_j of the fissure faces (degrees), physics::joint_contact.
-    #[serde(default = "default_joint_friction")]
-    pub friction_angle: f64,
-    /// Cohesion c_j of the fissure faces (Pa).
-    #[serde(default)]
-    pub cohesion: f64,
+    /// Required (a property of the rock's joints, no default); `None` only before the
+    /// study is checked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_angle: Option<f64>,
+    /// Cohesion c_j of the fissure faces (Pa). Required, as `friction_angle`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesion: Option<f64>,
     /// What the particles on a fissure's trace are (`FissureBand`).
     #[serde(default)]
     pub band: FissureBand,
@@ -350,14 +352,6 @@ pub enum FissureBand {
     Joint,
     /// ξ = 0 as in the paper (Sec. 2.4): pressure only.
     Void,
-}
-
-/// `fissures.friction_angle` when not given (degrees): a typical basic friction angle
-/// of smooth rock joints (Barton & Choubey 1977 list 25–35° for most rocks).
-pub const DEFAULT_JOINT_FRICTION: f64 = 30.0;
-
-fn default_joint_friction() -> f64 {
-    DEFAULT_JOINT_FRICTION
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

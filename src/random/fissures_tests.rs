@@ -13,8 +13,8 @@ fn spec(count: u64, length: Dist, dip: Dist, generator: FissureGenerator) -> Fis
         traces: Vec::new(),
         region: None,
         generator,
-        friction_angle: 30.0,
-        cohesion: 0.0,
+        friction_angle: Some(30.0),
+        cohesion: Some(0.0),
         band: FissureBand::Joint,
     }
 }

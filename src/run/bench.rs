@@ -95,7 +95,7 @@ pub fn specimen(particles: usize, steps: u64) -> anyhow::Result<Value> {
             "brittle_weibull_fissures",
             &[
                 "heterogeneity={weibull_m: 10, properties: [youngs_modulus, cohesion, tensile_strength], mean_is: mean, correlation_length: 0}",
-                "fissures={count: 8, length: 0.02, dip: {uniform: {min: 20, max: 70}}}",
+                "fissures={count: 8, length: 0.02, dip: {uniform: {min: 20, max: 70}}, friction_angle: 30, cohesion: 0}",
             ],
         ),
     ];
@@ -129,7 +129,10 @@ fn effect_ladder(study: &str, base: &[String], steps: u64) -> anyhow::Result<Val
         ("hourglass", &["numerics.hourglass=1.25"]),
         ("kernel_correction", &["numerics.kernel_correction=true"]),
         ("fracture", &[]),
-        ("fissures", &["fissures={count: 8, length: 0.02, dip: {uniform: {min: 20, max: 70}}}"]),
+        (
+            "fissures",
+            &["fissures={count: 8, length: 0.02, dip: {uniform: {min: 20, max: 70}}, friction_angle: 30, cohesion: 0}"],
+        ),
     ];
     let mut sets: Vec<&str> = ELASTIC.to_vec();
     let mut rows = Vec::new();

@@ -116,12 +116,14 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
     });
     let fracture = (constitutive == Constitutive::Brittle || !fissures.is_empty())
         .then_some(FractureCoupling { coupling: fracture_spec.coupling, damaged: fracture_spec.damaged });
-    let joints = fracture.filter(FractureCoupling::keeps_contact).map(|_| joint_contact(study, &fracture_spec));
+    let joint = joint_strength(study)?;
+    let joints = fracture.filter(FractureCoupling::keeps_contact).map(|_| joint_contact(study, joint, &fracture_spec));
     let fissure_band = study
         .fissures
         .as_ref()
         .filter(|f| f.band == FissureBand::Joint && !fissures.is_empty())
-        .map(|f| Coulomb::new(f.friction_angle, f.cohesion));
+        .and(joint)
+        .map(|(phi_j, c_j)| Coulomb::new(phi_j, c_j));
     let eos = match study.material.eos {
         Eos::Linear => EquationOfState::Linear,
         Eos::MieGruneisen(mg) => EquationOfState::MieGruneisen { gamma: mg.gamma, b0: mg.b0, c0: mg.c0 },
@@ -178,16 +180,22 @@ pub fn build(study: &Study, seed: u64) -> anyhow::Result<SceneModel> {
     Ok(SceneModel { model, body })
 }
 
+/// The fissures' strength (φ_j in degrees, c_j in Pa): `fissures.friction_angle` and
+/// `fissures.cohesion`, both required (the study check refuses a block without them),
+/// or `None` without fissures.
+fn joint_strength(study: &Study) -> anyhow::Result<Option<(f64, f64)>> {
+    let Some(f) = &study.fissures else { return Ok(None) };
+    let need = |v: Option<f64>, key: &str| v.ok_or_else(|| anyhow::anyhow!("{key} is required with fissures"));
+    Ok(Some((need(f.friction_angle, "fissures.friction_angle")?, need(f.cohesion, "fissures.cohesion")?)))
+}
+
 /// The frictional contact of fissure faces and broken rock (physics::joint_contact):
-/// `fissures.friction_angle` and `fissures.cohesion` for the joints (their defaults
-/// without fissures), `fracture.residual_friction_angle` for broken rock, by default
-/// the material's friction angle (the joints' for a material without one, which has no
-/// broken rock).
-fn joint_contact(study: &Study, fracture: &Fracture) -> JointContact {
-    let (phi_j, c_j) = study
-        .fissures
-        .as_ref()
-        .map_or((crate::random::fissures::DEFAULT_JOINT_FRICTION, 0.0), |f| (f.friction_angle, f.cohesion));
+/// the joints' strength, and `fracture.residual_friction_angle` for broken rock, by
+/// default the material's friction angle (the joints' for a material without one,
+/// which has no broken rock). Without fissures no pair is a joint's, and the joint
+/// strength given to the contact (frictionless) never acts.
+fn joint_contact(study: &Study, joint: Option<(f64, f64)>, fracture: &Fracture) -> JointContact {
+    let (phi_j, c_j) = joint.unwrap_or((0.0, 0.0));
     let phi_r = fracture.residual_friction_angle.or(study.material.friction_angle).unwrap_or(phi_j);
     JointContact::new(Coulomb::new(phi_j, c_j), Coulomb::new(phi_r, 0.0))
 }

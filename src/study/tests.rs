@@ -148,8 +148,14 @@ fn set_overrides_values() {
     assert_eq!(l.study.material.density, 2500.0);
     assert_eq!(l.study.numerics.damping, Damping::Kinetic);
     assert_eq!(l.study.run.until, Until::EndTime(0.5));
-    let l = load(BASE, &["fissures={count: 5, length: 2, dip: 30}", "fissures.length={normal: {mean: 0.2, sd: 0.02}}"])
-        .unwrap();
+    let l = load(
+        BASE,
+        &[
+            "fissures={count: 5, length: 2, dip: 30, friction_angle: 30, cohesion: 0}",
+            "fissures.length={normal: {mean: 0.2, sd: 0.02}}",
+        ],
+    )
+    .unwrap();
     let f = l.study.fissures.unwrap();
     assert_eq!(f.length, Some(Dist::Random(RandomDist::Normal { mean: 0.2, sd: 0.02 })));
     // The last override wins.
@@ -174,13 +180,21 @@ fn set_errors_name_the_override() {
         e,
         "studies/t.yaml: --set material.density: material.density: invalid type: string \"heavy\", expected a number"
     );
+    // A fissures block made by `--set` alone lacks the joints' strength (no default: a
+    // property of the rock) and the random fissures' length and dip.
     let e = error(BASE, &["fissures.count=5"]);
     assert_eq!(
         e,
-        "studies/t.yaml: --set fissures.count: fissures.length is required for random fissures (fissures.count or \
-         density)\nstudies/t.yaml: --set fissures.count: fissures.dip is required for random fissures \
-         (fissures.count or density)"
+        "studies/t.yaml: --set fissures.count: fissures.friction_angle is required with fissures: the joints' \
+         friction angle φ_j in degrees, 0 ≤ φ_j < 90 (basic friction of smooth rock joints 25–35°, Barton & \
+         Choubey 1977)\nstudies/t.yaml: --set fissures.count: fissures.cohesion is required with fissures: the \
+         joints' cohesion c_j in Pa, c_j ≥ 0 (0 for an open or clean joint)\nstudies/t.yaml: --set \
+         fissures.count: fissures.length is required for random fissures (fissures.count or density)\n\
+         studies/t.yaml: --set fissures.count: fissures.dip is required for random fissures (fissures.count or \
+         density)"
     );
+    let e = error(&text(&[], "fissures:\n  count: 2\n  length: 1\n  dip: 30\n  friction_angle: 30\n"), &[]);
+    assert!(e.starts_with("studies/t.yaml:14: fissures.cohesion is required with fissures"), "{e}");
     let e = error(BASE, &["material.density.x=1"]);
     assert_eq!(
         e,
@@ -268,31 +282,31 @@ fn sections_are_range_checked() {
         ),
         ("monitors: [crest]\n", "studies/t.yaml:14: monitors[0] = crest needs scene kind slope, not column"),
         (
-            "fissures: {density: 1, count: 2, length: 1, dip: 0}\n",
+            "fissures: {density: 1, count: 2, length: 1, dip: 0, friction_angle: 30, cohesion: 0}\n",
             "studies/t.yaml:14: fissures.density and fissures.count are exclusive: give exactly one",
         ),
         (
-            "fissures: {count: 2, length: {normal: {mean: -1, sd: 1}}, dip: 200}\n",
+            "fissures: {count: 2, length: {normal: {mean: -1, sd: 1}}, dip: 200, friction_angle: 30, cohesion: 0}\n",
             "studies/t.yaml:14: fissures.length.normal.mean = -1 is out of range: allowed mean > 0",
         ),
         (
-            "fissures:\n  count: 2\n  length: 1\n  dip: {uniform: {min: 50, max: 10}}\n",
+            "fissures:\n  count: 2\n  length: 1\n  dip: {uniform: {min: 50, max: 10}}\n  friction_angle: 30\n  cohesion: 0\n",
             "studies/t.yaml:17: fissures.dip.uniform.max = 10 must be greater than fissures.dip.uniform.min = 50",
         ),
         (
-            "fissures:\n  traces:\n    - {centre: [1, 2], length: 0.5, dip: 30}\n    - {centre: [1, 2], length: 0, dip: 30}\n",
+            "fissures:\n  traces:\n    - {centre: [1, 2], length: 0.5, dip: 30}\n    - {centre: [1, 2], length: 0, dip: 30}\n  friction_angle: 30\n  cohesion: 0\n",
             "studies/t.yaml:17: fissures.traces[1].length = 0 is out of range: allowed fl > 0 m",
         ),
         (
-            "fissures:\n  traces: [{centre: [1, 2], length: 1, dip: 200}]\n",
+            "fissures:\n  traces: [{centre: [1, 2], length: 1, dip: 200}]\n  friction_angle: 30\n  cohesion: 0\n",
             "studies/t.yaml:15: fissures.traces[0].dip = 200 is out of range: allowed -90 ≤ θ ≤ 180°",
         ),
         (
-            "fissures:\n  traces: [{centre: [1, 2], length: 1, dip: 20}]\n  length: 3\n",
+            "fissures:\n  traces: [{centre: [1, 2], length: 1, dip: 20}]\n  length: 3\n  friction_angle: 30\n  cohesion: 0\n",
             "studies/t.yaml:16: fissures.length describes random fissures, and there are none: give fissures.count or density, or remove it",
         ),
         (
-            "fissures: {friction_angle: 30}\n",
+            "fissures: {friction_angle: 30, cohesion: 0}\n",
             "studies/t.yaml:14: fissures needs random fissures (exactly one of density, in fissures per m², and count) or fissures placed by hand (traces), or both",
         ),
         (
@@ -313,7 +327,7 @@ fn sections_are_range_checked() {
         let e = error(&text(&[], extra), &[]);
         assert!(e.starts_with(want), "for {extra:?}\n got: {e}\nwant: {want}");
     }
-    let e = error(&text(&[], "fissures: {count: 2, length: 1, dip: 200}\n"), &[]);
+    let e = error(&text(&[], "fissures: {count: 2, length: 1, dip: 200, friction_angle: 30, cohesion: 0}\n"), &[]);
     assert_eq!(e, "studies/t.yaml:14: fissures.dip = 200 is out of range: allowed -90 ≤ value ≤ 180");
     let e = error(
         &text(

@@ -244,7 +244,7 @@ mod tests {
     #[test]
     fn dist_and_monitor_errors_list_the_forms() {
         let mut v = minimal();
-        v["fissures"] = json!({"count": 3, "length": {"normal": {"mean": 20, "sdd": 2}}, "dip": 45});
+        v["fissures"] = json!({"count": 3, "length": {"normal": {"mean": 20, "sdd": 2}}, "dip": 45, "friction_angle": 30, "cohesion": 0});
         let p = err(&v);
         assert_eq!(p.path, "fissures.length");
         assert!(p.message.contains("normal.sdd: unknown field `sdd`"), "{}", p.message);
@@ -265,7 +265,7 @@ mod tests {
         // Runs are stored as JSON with their results and read back by `reproduce`.
         let mut v = minimal();
         v["scene"] = json!({"kind": "slope", "spacing": 1, "polygon": [[0, 0], [30, 0], [0, 20]]});
-        v["fissures"] = json!({"count": 3, "length": {"lognormal": {"mean": 5, "sd": 1}}, "dip": 30});
+        v["fissures"] = json!({"count": 3, "length": {"lognormal": {"mean": 5, "sd": 1}}, "dip": 30, "friction_angle": 30, "cohesion": 0});
         v["monitors"] = json!(["crest", {"name": "p", "at": [1, 2]}]);
         v["design"] = json!({"grid": {"material.density": [1, 2]}, "replicates": 2,
             "sample": {"method": "monte_carlo", "n": 2, "params": {"gravity": {"uniform": {"min": 9, "max": 10}}}}});

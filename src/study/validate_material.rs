@@ -222,8 +222,30 @@ pub(crate) fn check_fissures(c: &mut Checker, f: &Fissures) {
             true
         }
     };
-    c.range("fissures.friction_angle", f.friction_angle, B::Closed(0.0), B::Open(90.0), "φ_j", "°");
-    c.range("fissures.cohesion", f.cohesion, B::Closed(0.0), B::Free, "c_j", "Pa");
+    // The joints' strength is the rock's, not the model's: no default (smooth rock
+    // joints have a basic friction angle of 25–35°, Barton & Choubey 1977).
+    match f.friction_angle {
+        Some(phi) => {
+            c.range("fissures.friction_angle", phi, B::Closed(0.0), B::Open(90.0), "φ_j", "°");
+        }
+        None => c.fail(
+            "fissures.friction_angle",
+            "fissures.friction_angle is required with fissures: the joints' friction angle φ_j in degrees, \
+             0 ≤ φ_j < 90 (basic friction of smooth rock joints 25–35°, Barton & Choubey 1977)"
+                .into(),
+        ),
+    }
+    match f.cohesion {
+        Some(c_j) => {
+            c.range("fissures.cohesion", c_j, B::Closed(0.0), B::Free, "c_j", "Pa");
+        }
+        None => c.fail(
+            "fissures.cohesion",
+            "fissures.cohesion is required with fissures: the joints' cohesion c_j in Pa, c_j ≥ 0 \
+             (0 for an open or clean joint)"
+                .into(),
+        ),
+    }
     for (key, dist, positive, bounds) in
         [("fissures.length", &f.length, true, None), ("fissures.dip", &f.dip, false, Some((-90.0, 180.0)))]
     {

@@ -25,6 +25,8 @@ gravity: 9.81
 fracture: {coupling: pairwise, damaged: residual, nonlocal_length: 1.0}
 fissures:
   count: 2
+  friction_angle: 30.0  # smooth rock joints' basic friction (Barton & Choubey 1977: 25-35°)
+  cohesion: 0.0  # open joints
   length: 2.5
   dip: {uniform: {min: 60.0, max: 90.0}}
   region: [[11.5, 1.5], [15.0, 5.5]]

@@ -66,6 +66,7 @@ heterogeneity:
   correlation_length: 30.0  # m, a rock-mass field: above jointed rock's ~14 m representative volume, 5 spacings at 6 m (README, "Heterogeneity with a correlation length")
 fissures:
   friction_angle: 40.0
+  cohesion: 0.0  # assumed: the paper's fissures are open bands (see above)
   count: 20
   region: [[0, 0], [509, 486]]
   length: {normal: {mean: 20.0, sd: 2.0}}

@@ -42,6 +42,7 @@ fissures:
   length: 1.0
   dip: 45.0
   friction_angle: 30.0
+  cohesion: 0.0  # an open flaw: the paper's cut slot carries no cohesion
   region: [[0.4999, 0.4999], [0.5001, 0.5001]]
 numerics:
   artificial_stress: 0.0

@@ -43,6 +43,7 @@ gravity: 0.0
 fracture: {coupling: pairwise, damaged: contact, nonlocal_length: 0.002}
 fissures:
   friction_angle: 30.0
+  cohesion: 0.0  # an open flaw: the paper's cut slot carries no cohesion
   traces:
     - {centre: [0.023586, 0.054243], length: 0.012, dip: 45.0}
     - {centre: [0.026414, 0.045757], length: 0.012, dip: 45.0}

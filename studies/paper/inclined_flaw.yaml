@@ -43,6 +43,7 @@ fissures:
   length: 0.016
   dip: 45.0
   friction_angle: 30.0
+  cohesion: 0.0  # an open flaw: the paper's cut slot carries no cohesion
   region: [[0.02499, 0.04999], [0.02501, 0.05001]]
 numerics:
   artificial_stress: 0.0

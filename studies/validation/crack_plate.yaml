@@ -31,6 +31,8 @@ gravity: 0.0
 fracture: {coupling: pairwise, damaged: contact, nonlocal_length: 0.002}
 fissures:
   count: 1
+  friction_angle: 30.0  # acts only on closing faces; the plate's crack opens in tension
+  cohesion: 0.0  # a cut crack
   length: 0.012
   dip: 0.0
   region: [[0.01799, 0.01799], [0.01801, 0.01801]]

@@ -122,7 +122,9 @@ fn joint_friction_keys_are_range_checked() {
     assert_eq!(code, 2);
     assert!(err.contains("fissures.friction_angle") && err.contains("95") && err.contains("< 90"), "{err}");
     assert!(err.contains("fissures.cohesion") && err.contains("c_j ≥ 0"), "{err}");
-    let band = format!("{GOOD}fissures: {{count: 1, length: 0.2, dip: 30.0, band: filled}}\n");
+    let band = format!(
+        "{GOOD}fissures: {{count: 1, length: 0.2, dip: 30.0, friction_angle: 30, cohesion: 0, band: filled}}\n"
+    );
     let (code, err) = run_with(&band, &[]);
     assert_eq!(code, 2);
     assert!(err.contains("fissures.band") && err.contains("one of: joint, void"), "{err}");

@@ -146,7 +146,7 @@ material:
   friction_angle: 35.0
 gravity: 9.81
 heterogeneity: {weibull_m: 10, properties: [youngs_modulus, cohesion], mean_is: mean, correlation_length: 2.0}
-fissures: {count: 4, length: {normal: {mean: 2.0, sd: 0.5}}, dip: {uniform: {min: 0.0, max: 90.0}}}
+fissures: {count: 4, length: {normal: {mean: 2.0, sd: 0.5}}, dip: {uniform: {min: 0.0, max: 90.0}}, friction_angle: 30, cohesion: 0}
 ";
 
 fn slope_at(spacing: &str, extra: &[&str]) -> iksph::solver::Model {

@@ -23,7 +23,7 @@ seed: 1
 scene: {kind: column, width: 0.2, height: 0.2, spacing: 0.05}
 material: {model: elastic, density: 2000.0, youngs_modulus: 1.0e8, poisson_ratio: 0.25}
 gravity: 0.0
-fissures: {count: 1, length: 1.0, dip: 0.0}
+fissures: {count: 1, length: 1.0, dip: 0.0, friction_angle: 30, cohesion: 0}
 numerics: {damping: none}
 run: {until: {end_time: 1.0}}
 "#;

@@ -16,7 +16,7 @@ seed: 5
 scene: {kind: column, width: 0.4, height: 0.8, spacing: 0.1}
 material: {model: elastic, density: 2000.0, youngs_modulus: 1.0e8, poisson_ratio: 0.3}
 gravity: 9.81
-fissures: {count: 2, length: {uniform: {min: 0.1, max: 0.3}}, dip: {uniform: {min: 0.0, max: 90.0}}}
+fissures: {count: 2, length: {uniform: {min: 0.1, max: 0.3}}, dip: {uniform: {min: 0.0, max: 90.0}}, friction_angle: 30, cohesion: 0}
 analysis: {method: gravity_increase, max_factor: 2.0}
 numerics: {equilibrium_tolerance: 1.0e-3}
 run: {max_steps: 400, output_every: 50}

@@ -14,7 +14,7 @@ seed: 3
 scene: {kind: column, width: 0.4, height: 0.4, spacing: 0.05}
 material: {model: elastic, density: 2000.0, youngs_modulus: 1.0e8, poisson_ratio: 0.25}
 gravity: 9.81
-fissures: {count: 3, length: 0.2, dip: {uniform: {min: 0.0, max: 90.0}}}
+fissures: {count: 3, length: 0.2, dip: {uniform: {min: 0.0, max: 90.0}}, friction_angle: 30, cohesion: 0}
 numerics: {damping: none}
 run: {until: {end_time: 0.001}}
 "#;
@@ -110,7 +110,7 @@ scene: {kind: slope, height: 4.0, angle: 90.0, crest: 4.0, toe: 0.0, base: 0.0, 
 material: {model: mohr_coulomb, density: 2000.0, youngs_modulus: 1.0e8, poisson_ratio: 0.3,
            cohesion: 4.0e4, friction_angle: 0.0, dilation_angle: 0.0}
 gravity: 9.81
-fissures: {count: 1, length: 1.0, dip: 30.0}
+fissures: {count: 1, length: 1.0, dip: 30.0, friction_angle: 30, cohesion: 0}
 analysis: {method: gravity_increase, start: 1.0, step: 0.5, tolerance: 0.25, max_factor: 4.0}
 numerics: {artificial_stress: 0.0, damping: adaptive, equilibrium_tolerance: 1.0e-3}
 run: {max_steps: 4000}

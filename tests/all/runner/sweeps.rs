@@ -121,7 +121,7 @@ seed: 5
 scene: {kind: column, width: 0.4, height: 0.8, spacing: 0.1}
 material: {model: elastic, density: 2000.0, youngs_modulus: 1.0e8, poisson_ratio: 0.3}
 gravity: 9.81
-fissures: {density: 1.0, length: 0.2, dip: 30.0}
+fissures: {density: 1.0, length: 0.2, dip: 30.0, friction_angle: 30, cohesion: 0}
 run: {max_steps: 50, output_every: 10}
 design:
   grid: {fissures.density: [1.0e8, 1.0]}
