@@ -201,13 +201,27 @@ pub fn level_ground_notes(specs: &[RunSpec]) -> Vec<String> {
         seen.push(key);
         let k0 = m.poisson_ratio / (1.0 - m.poisson_ratio);
         let method = if reduce { "strength reduction" } else { "gravity increase" };
+        // Gravity increase loads the far field with F; strength reduction weakens it
+        // instead, and judges the slope where gravity increase cannot when its own
+        // factor is the higher one and above 1.
+        let other = if reduce {
+            String::new()
+        } else {
+            match level_ground_yield_factor(c, phi, psi, m.poisson_ratio, weight, true) {
+                None => "; by strength reduction (analysis.method: strength_reduction) it never yields".into(),
+                Some(fs) if fs > f.max(1.0) => format!(
+                    "; by strength reduction (analysis.method: strength_reduction) it yields only from F = {fs:.3}"
+                ),
+                Some(fs) => format!("; by strength reduction it yields from F = {fs:.3}"),
+            }
+        };
         notes.push(format!(
             "note: the level ground behind this slope yields under its own weight from F = {f:.3} ({method}; \
              the confined state K0 = ν/(1 − ν) = {k0:.2} at {depth} m depth on the Drucker–Prager surface): \
              a safety factor above that is reached with the whole far field plastic, and those fall with \
              refinement (the vertical cut at ν = 0.3, whose ground yields from F = 1.545: −9% from 20 to 40 \
              particles per height; at ν = 0.45, from F = 4.856: −3.0%; README, \"What accuracy costs\"); \
-             an undrained (φ = 0) analysis would take ν near 0.5"
+             an undrained (φ = 0) analysis would take ν near 0.5{other}"
         ));
     }
     notes
@@ -368,9 +382,15 @@ mod tests {
         assert!(notes[0].contains("from F = 1.545") && notes[0].contains("K0 = ν/(1 − ν) = 0.43"), "{}", notes[0]);
         assert!(level_ground_notes(&specs(&["analysis.max_factor=1.5"])).is_empty());
         assert!(level_ground_notes(&specs(&["material.poisson_ratio=0.499"])).is_empty());
+        // Gravity increase names what strength reduction would give: at φ = 0 the same
+        // factor (GI = SR there).
+        assert!(notes[0].ends_with("; by strength reduction it yields from F = 1.545"), "{}", notes[0]);
         // The flat c–φ slope's ground yields before the first level.
         let cphi = level_ground_notes(&specs_of("slope_cphi", &[]));
         assert!(cphi.len() == 1 && cphi[0].contains("from F = 0.398"), "{cphi:?}");
+        // Its K0 state lies outside the unreduced rock's surface: strength reduction
+        // cannot serve either, and the note does not offer it.
+        assert!(cphi[0].ends_with("; by strength reduction it yields from F = 0.751"), "{cphi:?}");
     }
 
     /// A frictional Mohr–Coulomb slope with the plain divergence earns one note; with the
