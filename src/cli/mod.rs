@@ -5,6 +5,7 @@ pub mod expand;
 pub mod merge;
 pub mod reproduce;
 pub mod run;
+pub mod run_notes;
 pub mod slurm;
 pub mod status;
 pub mod summarize;

@@ -43,7 +43,7 @@ fn only_the_listed_validation_studies_judge_a_yielding_far_field() {
     for f in &files {
         let loaded = iksph::study::load_study(f, &[]).unwrap();
         let runs = iksph::study::expand(&loaded).unwrap();
-        if !iksph::cli::run::level_ground_notes(&runs).is_empty() {
+        if !iksph::cli::run_notes::level_ground_notes(&runs).is_empty() {
             yielding.push(f.strip_prefix(root).unwrap().display().to_string());
         }
     }
