@@ -124,6 +124,8 @@ fissures:
   length: 0.6
   dip: 0.0
   region: [[0.0999, 0.1], [0.1001, 0.1001]]
+  friction_angle: 30.0
+  cohesion: 0.0
 numerics: {damping: none}
 run: {until: {end_time: 1.0}}
 "#;

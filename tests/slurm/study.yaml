@@ -24,6 +24,8 @@ material:
 gravity: 9.81
 fissures:
   count: 3
+  friction_angle: 30.0
+  cohesion: 0.0
   length: {normal: {mean: 3.0, sd: 0.5}}
   dip: {normal: {mean: 45.0, sd: 10.0}}
 analysis:
