@@ -1,5 +1,6 @@
-//! Every shipped study loads, validates and expands: a key renamed in the schema must
-//! not leave a study in `studies/` that `iksph run` refuses.
+//! Every shipped study loads, validates and expands: a key renamed or made required in
+//! the schema must not leave a study in `studies/` (or the SLURM test's, `tests/slurm/`,
+//! which CI runs) that `iksph run` refuses.
 
 use std::path::{Path, PathBuf};
 
@@ -17,8 +18,10 @@ fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
 #[test]
 fn every_shipped_study_loads_and_expands() {
     let mut files = Vec::new();
-    yaml_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies"), &mut files);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    yaml_files(&root.join("studies"), &mut files);
     assert!(files.len() >= 15, "found only {files:?}");
+    yaml_files(&root.join("tests/slurm"), &mut files);
     for f in &files {
         let loaded = iksph::study::load_study(f, &[]).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let runs = iksph::study::expand(&loaded).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
