@@ -15,7 +15,7 @@
 # end ok, SF 3.25-4.75 against 4.5 without fissures (README "Quickstart"; a run whose
 # cohesionless fissure daylights steeper than its friction angle would end
 # `unstable_at_start`, its error column naming the fissure). About a minute on two
-# cores, set-up included (47 s on an idle machine, 2026-12-25).
+# cores, set-up included (47 s on an idle machine).
 #
 # Poisson's ratio 0.3 keeps the level ground behind the slope elastic under its own
 # K0 loading to F = 10.4, far above every SF here, so gravity increase judges the slope
